@@ -7,7 +7,8 @@ import pytest
 
 from vehicle_mbs.multibody.builder import FULL
 from vehicle_mbs.multibody.crosscheck import hunting_3d
-from vehicle_mbs.multibody.simulate import simulate, track_table
+from vehicle_mbs.multibody import track
+from vehicle_mbs.multibody.simulate import simulate
 from vehicle_mbs.analysis.multibody_growth import growth_rate, kicked_model
 from vehicle_mbs.scenario import load_scenario
 from vehicle_mbs.track.irregularity import TrackIrregularity
@@ -57,9 +58,8 @@ def test_wheel_loads_at_rest_carry_the_weight(sc):
 def _track(model, **profiles):
     x = np.linspace(-50.0, 400.0, 9001)
     irr = TrackIrregularity(x, {k: v(x) for k, v in profiles.items()}, description="test")
-    table, s0, ds = track_table(irr, model.speed, -40.0, 400.0)
     lead = max(model.description.wheelsets, key=lambda w: model.description.body(w.body).cg[0])
-    model.contact.set_track(table, s0, ds, model.description.body(lead.body).cg[0])
+    model.contact.set_track(track.straight(irr, model.speed, -40.0, 400.0, model.description.body(lead.body).cg[0]))
 
 
 def test_the_track_input_reaches_every_wheel(sc):

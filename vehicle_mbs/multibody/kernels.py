@@ -241,39 +241,88 @@ def axial_terms(q, qd, refs, ia, ib, ra, rb, axis, delta0, kind, col_s, k, c, b,
 
 
 @njit(cache=True)
-def track_at(table, s0, ds, s):
-    """Track irregularity at distance s [m] from the sampled table (rows: alignment, its slope [m/m],
-    vertical level, cross level, gauge deviation) with first sample at s0, step ds: linear interpolation,
-    zero outside the table."""
-    out = np.zeros(5)
-    n = table.shape[1]
-    if n < 2:
-        return out
+def _track_sample(rows, s0, ds, s, O):
+    """Centre line point O (3) [m] at distance s [m] (Hermite in X, Y from the heading, linear in Z;
+    straight along the end tangents beyond the table); returns heading, roll [rad], gauge [m]."""
+    n = rows.shape[1]
     u = (s - s0) / ds
-    if u < 0.0 or u > n - 1:
-        return out
-    i = min(int(u), n - 2)
+    if u <= 0.0 or u >= n - 1:
+        j = 0 if u <= 0.0 else n - 1
+        h = rows[3, j]
+        e = s - (s0 + ds * j)
+        O[0] = rows[0, j] + e * math.cos(h)
+        O[1] = rows[1, j] + e * math.sin(h)
+        O[2] = rows[2, j]
+        return h, rows[4, j], rows[5, j]
+    i = int(u)
     w = u - i
-    for r in range(5):
-        out[r] = table[r, i] + w * (table[r, i + 1] - table[r, i])
-    return out
+    w2, w3 = w * w, w * w * w
+    h00, h10, h01, h11 = 2.0 * w3 - 3.0 * w2 + 1.0, w3 - 2.0 * w2 + w, -2.0 * w3 + 3.0 * w2, w3 - w2
+    ha, hb = rows[3, i], rows[3, i + 1]
+    O[0] = h00 * rows[0, i] + h01 * rows[0, i + 1] + ds * (h10 * math.cos(ha) + h11 * math.cos(hb))
+    O[1] = h00 * rows[1, i] + h01 * rows[1, i + 1] + ds * (h10 * math.sin(ha) + h11 * math.sin(hb))
+    O[2] = rows[2, i] + w * (rows[2, i + 1] - rows[2, i])
+    return ha + w * (hb - ha), rows[4, i] + w * (rows[4, i + 1] - rows[4, i]), rows[5, i] + w * (rows[5, i + 1] - rows[5, i])
 
 
 @njit(cache=True)
-def conicity_contact(q, qd, table, s0, ds, s_origin, refs, r0, l0, f_xi, f_eta, I_y, conicity, V, elastic, k_r, preload, sin_g,
-                     cos_g, gyro, roll_creep, Q, wheel):
+def track_frame(rows, s0, ds, s_origin, px, py, s_guess, O, Rt):
+    """Project the ground point (px, py) [m] onto the track centre line (multibody.track): returns
+    its distance s [m] and the gauge deviation [m]; fills the frame origin O (3) [m] and rotation
+    Rt = Rz(heading) Rx(roll) (3 x 3). s_guess [m] starts the Newton iteration (NaN: px - s_origin).
+    An empty table is the ideal straight track along x."""
+    if rows.shape[1] < 2:
+        O[0], O[1], O[2] = px, 0.0, 0.0
+        for i in range(3):
+            for j in range(3):
+                Rt[i, j] = 1.0 if i == j else 0.0
+        return px - s_origin, 0.0
+    s = px - s_origin if math.isnan(s_guess) else s_guess
+    h, r, g = 0.0, 0.0, 0.0
+    for _ in range(30):
+        h, r, g = _track_sample(rows, s0, ds, s, O)
+        f = (px - O[0]) * math.cos(h) + (py - O[1]) * math.sin(h)
+        s += f
+        if abs(f) < 1e-12 * (1.0 + abs(s)):
+            break
+    h, r, g = _track_sample(rows, s0, ds, s, O)
+    ch, sh, cr, sr = math.cos(h), math.sin(h), math.cos(r), math.sin(r)
+    Rt[0, 0], Rt[0, 1], Rt[0, 2] = ch, -sh * cr, sh * sr
+    Rt[1, 0], Rt[1, 1], Rt[1, 2] = sh, ch * cr, -ch * sr
+    Rt[2, 0], Rt[2, 1], Rt[2, 2] = 0.0, sr, cr
+    return s, g
+
+
+@njit(cache=True)
+def _to_track(Rt, x, out):
+    """out = Rt^T x."""
+    for i in range(3):
+        out[i] = Rt[0, i] * x[0] + Rt[1, i] * x[1] + Rt[2, i] * x[2]
+
+
+@njit(cache=True)
+def conicity_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, r0, l0, f_xi, f_eta, I_y, conicity, V, elastic, k_r, preload,
+                     sin_g, cos_g, gyro, roll_creep, Q, wheel):
     """Generalised forces Q (6 k) of k wheelsets and per wheel (k, 2, 8): xi, eta [-], N, F_x, F_y [N]
-    (creep, rail frame), the lateral position relative to the track [m], and the total lateral and
-    vertical contact force on the wheel [N] (track frame) (wheel_rail module docstring). The track input of
-    each wheelset is read at its distance s = x - s_origin [m] along the track (`track_at`); roll_creep
-    False leaves the wheelset's roll rate out of the contact points' velocity."""
+    (creep, track frame), the lateral position relative to the track [m], and the total lateral and
+    vertical contact force on the wheel [N] (track frame) (wheel_rail module docstring). Each wheelset
+    reads the track frame at its own distance (`track_frame`, s_last (k) [m] the previous distances,
+    updated); roll_creep False leaves the wheelset's roll rate out of the contact points' velocity."""
     p, v, R, G, w, a = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
     rho, wt, vc, F, M, t = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    O, Rt, d, rel, Ft, ax = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     for k in range(refs.shape[0]):
         _body(q, qd, k, refs, p, v, R, G, w, a)
-        tr = track_at(table, s0, ds, p[0] - s_origin)
-        y_rel = p[1] - tr[0]
-        heading = tr[1]  # rail direction (small angle) [rad]
+        s, gauge = track_frame(rows, s0, ds, s_origin, p[0], p[1], s_last[k], O, Rt)
+        s_last[k] = s
+        for i in range(3):
+            d[i] = p[i] - O[i]
+            ax[i] = R[i, 1]
+        _to_track(Rt, d, rel)
+        y_rel, z_rel = rel[1], rel[2]
+        _to_track(Rt, ax, d)
+        roll = math.asin(max(-1.0, min(1.0, d[2])))  # the axle's roll relative to the rail plane
+        c, sn = math.cos(roll), math.sin(roll)
         Omega = V / r0[k]
         for i in range(3):
             wt[i] = w[i] + Omega * R[i, 1]
@@ -281,31 +330,31 @@ def conicity_contact(q, qd, table, s0, ds, s_origin, refs, r0, l0, f_xi, f_eta, 
         if not roll_creep:  # leave the roll rate out of the contact points' velocity (textbook creepages)
             wt[0] -= w[0]
         Fs0, Fs1, Fs2 = 0.0, 0.0, 0.0
-        c, s = math.cos(q[6 * k + 3]), math.sin(q[6 * k + 3])
         for side in range(2):
             sigma = 1.0 if side == 0 else -1.0
             # gauge widening moves each rail outward by half of it: both rolling radii shrink
-            r = r0[k] + sigma * conicity * y_rel - conicity * 0.5 * tr[4]
+            r = r0[k] + sigma * conicity * y_rel - conicity * 0.5 * gauge
             ly, lz = sigma * l0[k], -r
             for i in range(3):
                 rho[i] = R[i, 1] * ly + R[i, 2] * lz
             _cross(wt, rho, t)
             for i in range(3):
                 vc[i] = v[i] + t[i]
-            # creepages in the rail's local frame (turned by its heading), forces back in the track frame
-            xi = (vc[0] + heading * vc[1]) / V
-            eta = (vc[1] - heading * vc[0]) / V
+            _to_track(Rt, vc, t)
+            xi, eta = t[0] / V, t[1] / V
             Fx, Fy = -f_xi[k] * xi, -f_eta[k] * eta
-            F[0], F[1], F[2] = Fx - heading * Fy, Fy + heading * Fx, 0.0
+            Ft[0], Ft[1], Ft[2] = Fx, Fy, 0.0
             N = 0.0
             if elastic:
-                rail = tr[2] + sigma * 0.5 * tr[3]  # vertical level and cross level (left minus right)
-                d = rail - (p[2] + rho[2]) + preload[k, side]
-                if d > 0.0:
-                    N = k_r * d
+                _to_track(Rt, rho, t)
+                pen = -(z_rel + t[2]) + preload[k, side]
+                if pen > 0.0:
+                    N = k_r * pen
                 ny, nz = -sigma * sin_g, cos_g
-                F[1] += N * (c * ny - s * nz)
-                F[2] += N * (s * ny + c * nz)
+                Ft[1] += N * (c * ny - sn * nz)
+                Ft[2] += N * (sn * ny + c * nz)
+            for i in range(3):
+                F[i] = Rt[i, 0] * Ft[0] + Rt[i, 1] * Ft[1] + Rt[i, 2] * Ft[2]
             _cross(rho, F, t)
             for i in range(3):
                 M[i] += t[i]
@@ -314,7 +363,7 @@ def conicity_contact(q, qd, table, s0, ds, s_origin, refs, r0, l0, f_xi, f_eta, 
             Fs2 += F[2]
             wheel[k, side, 0], wheel[k, side, 1], wheel[k, side, 2] = xi, eta, N
             wheel[k, side, 3], wheel[k, side, 4], wheel[k, side, 5] = Fx, Fy, y_rel
-            wheel[k, side, 6], wheel[k, side, 7] = F[1], F[2]
+            wheel[k, side, 6], wheel[k, side, 7] = Ft[1], Ft[2]
         if gyro:
             # -I_y Omega (omega x axle)
             ax0, ax1, ax2 = R[0, 1], R[1, 1], R[2, 1]

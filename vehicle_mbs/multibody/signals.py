@@ -84,9 +84,8 @@ def compute(model, record, rows: slice, floor: float) -> dict:
                    creepage_longitudinal=record.creepage_longitudinal[rows].reshape(len(t), -1),
                    creepage_lateral=record.creepage_lateral[rows].reshape(len(t), -1))
         s = q[:, ix[f"{leading_wheelset(model)}.x"]]  # distance of the leading wheelset from its start
-        table, s0, ds = contact.table, contact.s0, contact.ds
-        for row, name in ((0, "track_alignment"), (3, "track_cross_level"), (4, "track_gauge")):
-            out[name] = np.interp(s, s0 + ds * np.arange(table.shape[1]), table[row], left=0.0, right=0.0) if table.shape[1] else np.zeros(len(t))
+        for component in ("alignment", "cross_level", "gauge"):
+            out[f"track_{component}"] = contact.track.at(s, component)
     if "yaw_damper_stroke" in names:
         axial = model.axial
         which = [i for i, sp in enumerate(axial.specs) if sp.kind == "yaw_damper"]

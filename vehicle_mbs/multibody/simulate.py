@@ -1,9 +1,9 @@
 """Time integration of the 3-D vehicle: track input, solver settings, recording, stop conditions.
 
-- Track input: the scenario's irregularity (vehicle_mbs.track) sampled every TRACK_STEP along the
-  track distance s [m] (s = 0 at the leading wheelset's start position), faded in over the first
-  V * FADE_IN metres by a raised-cosine ramp (as in the lateral model), read by every wheelset at
-  its own distance (absolute coordinates: no delays to compute). Alignment with its slope (the
+- Track input: the scenario's irregularity (vehicle_mbs.track) as a sampled track frame
+  (multibody.track: s = 0 at the leading wheelset's start position, faded in over the first
+  V * FADE_IN metres), read by every wheelset at its own distance (absolute coordinates: no delays
+  to compute). Alignment with its slope (the
   rails' heading), vertical level, cross level and gauge deviation; with rigid normal contact the
   vertical components are not felt (the constraints hold the wheelsets on the design track).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
@@ -29,11 +29,8 @@ import exudyn as exu
 import numpy as np
 
 from ..integrators import INTEGRATORS
+from . import track
 
-#: Track sampling step along the distance [m]
-TRACK_STEP = 0.05
-#: The irregularity fades in along the first FADE_IN seconds of running [s]
-FADE_IN = 1.0
 SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTEGRATORS.items()}
 
 
@@ -67,33 +64,9 @@ class Record:
         return (self.time[-1] - self.time[0]) / self.wall_time if self.wall_time > 0 and len(self.time) > 1 else math.inf
 
 
-def track_table(irregularity, speed: float, start: float, end: float):
-    """(table (5, n), s0, ds): the irregularity sampled every TRACK_STEP over [start, end] [m] (clipped to
-    where a non-periodic irregularity is defined; the kernel reads zero outside), rows alignment,
-    alignment slope [m/m], vertical level, cross level, gauge [m], faded in over s = 0 .. speed * FADE_IN."""
-    if irregularity is not None and not irregularity.periodic:
-        start, end = max(start, float(irregularity.x[0])), min(end, float(irregularity.x[-1]))
-    s = start + TRACK_STEP * np.arange(int(math.floor((end - start) / TRACK_STEP)) + 1)
-    table = np.zeros((5, s.size))
-    if irregularity is None:
-        return table, float(s[0]), TRACK_STEP
-    names = ("alignment", "vertical", "cross_level", "gauge")
-    values = irregularity.at(s, names)
-    slope = irregularity.rate(s, 1.0, ("alignment",))["alignment"]
-    L = speed * FADE_IN
-    u = np.clip(s / L, 0.0, 1.0)
-    w = 0.5 - 0.5 * np.cos(np.pi * u)
-    dw = np.where((s > 0) & (s < L), 0.5 * np.pi / L * np.sin(np.pi * u), 0.0)
-    table[0] = values["alignment"] * w
-    table[1] = slope * w + values["alignment"] * dw
-    table[2] = values["vertical"] * w
-    table[3] = values["cross_level"] * w
-    table[4] = values["gauge"] * w
-    return table, float(s[0]), TRACK_STEP
-
-
 def set_scenario_track(model, scenario, duration: float) -> None:
-    """Give `model` the track input of `scenario`'s [track] section for a run of `duration` [s]."""
+    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: straight,
+    with the irregularity from s = -(wheelbase spread) - 10 m to V duration + 10 m (multibody.track)."""
     from ..track import from_scenario
 
     if scenario.track.irregularity == "none":
@@ -102,8 +75,7 @@ def set_scenario_track(model, scenario, duration: float) -> None:
     lead = leading_wheelset(model)
     bodies = {b.name: b for b in model.description.bodies}
     spread = bodies[lead].cg[0] - min(bodies[w.body].cg[0] for w in model.description.wheelsets)
-    table, s0, ds = track_table(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0)
-    model.contact.set_track(table, s0, ds, bodies[lead].cg[0])
+    model.contact.set_track(track.straight(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0]))
 
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:

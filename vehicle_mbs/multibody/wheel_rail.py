@@ -1,9 +1,9 @@
 """Wheel-rail forces of all wheelsets of the 3-D vehicle in one vectorised user function.
 
 Contact 'conicity' (the paper's model, per wheel): coned wheels of equivalent conicity lambda on
-knife-edge rails at y_t +- l0 (y_t the track alignment under the wheelset). For wheel i (sigma = +1
-left, -1 right) of a wheelset with centre p, rotation R and lateral position y_rel = p_y - y_t
-relative to the track:
+knife-edge rails at +- l0 from the track centre line, in the track frame (multibody.track) at the
+wheelset's distance along the track. For wheel i (sigma = +1 left, -1 right) of a wheelset with
+centre p, rotation R and lateral position y_rel (p in the track frame) relative to the track:
 
 - rolling radius r_i = r0 + sigma lambda y_rel; the contact point is the wheel's material point at
   lever rho_i = R (0, sigma l0, -r_i) from the centre;
@@ -13,8 +13,10 @@ relative to the track:
   forces F_x = -f_xi xi, F_y = -f_eta eta (spin neglected, as in the paper), applied at the contact
   point (so they also pitch and roll the wheelset: the pitch is held by the non-spinning joint);
 - normal contact 'elastic': N_i = k_r d_i for a penetration d_i > 0 (d_i = rail height minus the
-  contact point's height), along the cone's normal (0, -sigma sin(gamma), cos(gamma)) rotated with
-  the wheelset roll, tan(gamma) = lambda; with 'rigid' the builder holds the wheelset's bounce and
+  contact point's height, in the track frame: the rail plane rolls with cant and cross level), along
+  the cone's normal (0, -sigma sin(gamma), cos(gamma)) rotated with the wheelset's roll relative to
+  the rail plane, tan(gamma) = lambda; a gauge deviation g moves each rail outward by g/2 (both rolling
+  radii change by -lambda g/2); with 'rigid' the builder holds the wheelset's bounce and
   roll by constraints instead and N is their reaction (the paper's assumption);
 - gyroscopic moment of the spin: -I_y Omega (omega x e) (omega: the wheelset's angular velocity).
 
@@ -29,6 +31,7 @@ import math
 import numpy as np
 
 from . import kernels
+from .track import TrackTable, ideal
 
 
 class ConicityContact:
@@ -37,7 +40,7 @@ class ConicityContact:
     refs (k, 3) [m] centre reference positions; r0, l0 [m], f_xi, f_eta [N], spin_inertia [kg*m^2]
     per wheelset (arrays); conicity [-]; speed [m/s]; normal 'elastic' (with k_r [N/m]) or 'rigid';
     gyroscopic: include the spin's gyroscopic moment; roll_creep: the roll rate in the contact
-    points' velocity (False: left out, as textbook creepages do). The track input is set by `set_track`.
+    points' velocity (False: left out, as textbook creepages do). The track is set by `set_track`.
     """
 
     def __init__(self, refs, r0, l0, f_xi, f_eta, spin_inertia, conicity: float, speed: float, normal: str = "elastic",
@@ -54,18 +57,18 @@ class ConicityContact:
         self.sin_g, self.cos_g = math.sin(gamma), math.cos(gamma)
         self._Q = np.zeros(6 * self.k)
         self._wheel = np.zeros((self.k, 2, 8))
-        self.set_track(np.zeros((5, 0)), 0.0, 1.0, 0.0)
+        self.set_track(ideal())
 
-    def set_track(self, table: np.ndarray, s0: float, ds: float, s_origin: float) -> None:
-        """Track input: `table` (5, n) sampled every ds [m] from s0 [m] (rows: alignment [m], its slope
-        [m/m], vertical level [m], cross level (left minus right) [m], gauge deviation [m]), read at the
-        wheelset's distance s = x - s_origin [m]; zero outside the table."""
-        self.table = np.ascontiguousarray(table, dtype=float)
-        self.s0, self.ds, self.s_origin = float(s0), float(ds), float(s_origin)
+    def set_track(self, track: TrackTable) -> None:
+        """The track the wheelsets run on (multibody.track.TrackTable)."""
+        self.track = track
+        self._rows = np.ascontiguousarray(track.rows, dtype=float)
+        self.s_last = np.full(self.k, np.nan)  # each wheelset's distance along the track at the last call [m]
 
     def _call(self, q, qd):
-        kernels.conicity_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self.table, self.s0, self.ds, self.s_origin,
-                                 self.refs, self.r0, self.l0, self.f_xi, self.f_eta, self.I_y, self.conicity, self.speed,
+        t = self.track
+        kernels.conicity_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, t.s0, t.ds, t.s_origin,
+                                 self.s_last, self.refs, self.r0, self.l0, self.f_xi, self.f_eta, self.I_y, self.conicity, self.speed,
                                  self.normal == "elastic", self.k_r, self.preload, self.sin_g, self.cos_g, self.gyroscopic,
                                  self.roll_creep, self._Q, self._wheel)
 

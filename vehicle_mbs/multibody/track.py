@@ -1,0 +1,89 @@
+"""The track as the 3-D vehicle feels it: a centre line with its frame, sampled along the distance.
+
+The rails are fixed in the ground frame. At distance s [m] along the track the track frame has its
+origin O(s) on the centre line between the rails (top of rail) and its rotation
+R_t(s) = Rz(psi_t(s)) Rx(phi_t(s)): x along the track, y to the left, z up in the rail plane; psi_t
+the heading [rad], phi_t the roll of the rail plane [rad] (cant and cross level, left rail up
+positive). The frame and the gauge deviation g(s) [m] are sampled every `STEP` into a table with the
+rows `ROWS` (X, Y, Z of O [m], psi_t, phi_t [rad], g [m]); the kernels interpolate it
+(`kernels.track_frame`: Hermite in the plane from the heading, linear otherwise) and find each
+wheelset's distance by projecting its centre onto the centre line.
+
+Straight design track along x with irregularities (vehicle_mbs.track): O = (s + s_origin,
+alignment, vertical level), psi_t = alignment slope, phi_t = atan(cross level / RAIL_SPACING), faded in
+over the first V * FADE_IN metres by a raised-cosine ramp. s = 0 is the leading wheelset's start; the
+ground frame's x is the vehicle frame's, so s = x - s_origin on straight track. SI units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: Rows of a track table.
+ROWS = ("X", "Y", "Z", "heading", "roll", "gauge")
+#: Sampling step along the distance [m]
+STEP = 0.05
+#: The irregularity fades in along the first FADE_IN seconds of running [s]
+FADE_IN = 1.0
+#: Lateral distance [m] between the rails' running points over which cross level and cant are
+#: measured (standard gauge, 1500 mm: assumed, as EN 13848-1 and the Chinese track standards use it).
+RAIL_SPACING = 1.5
+
+
+@dataclass(frozen=True)
+class TrackTable:
+    """Sampled track: `rows` (len(ROWS), n) every ds [m] from s0 [m]; an empty table (n = 0) is the
+    ideal straight track along x. s_origin [m]: ground x of the distance s = 0. `irregularity`: the
+    irregularity's components at the same samples as felt (faded in) [m] (alignment, vertical,
+    cross_level, gauge), for the trace."""
+
+    rows: np.ndarray
+    s0: float = 0.0
+    ds: float = STEP
+    s_origin: float = 0.0
+    irregularity: dict = field(default_factory=dict)
+
+    def at(self, s, component: str) -> np.ndarray:
+        """The irregularity `component` [m] at distances s [m] (zero outside the table or without one)."""
+        values = self.irregularity.get(component)
+        if values is None or values.size < 2:
+            return np.zeros(np.shape(s))
+        return np.interp(s, self.s, values, left=0.0, right=0.0)
+
+    @property
+    def s(self) -> np.ndarray:
+        return self.s0 + self.ds * np.arange(self.rows.shape[1])
+
+
+def ideal(s_origin: float = 0.0) -> TrackTable:
+    """The ideal straight track along x."""
+    return TrackTable(np.zeros((len(ROWS), 0)), 0.0, STEP, float(s_origin))
+
+
+def straight(irregularity, speed: float, start: float, end: float, s_origin: float) -> TrackTable:
+    """Straight design track with `irregularity` (a vehicle_mbs.track.TrackIrregularity or None) over
+    s in [start, end] [m] (clipped to where a non-periodic irregularity is defined), faded in over
+    s = 0 .. speed * FADE_IN [m/s * s]."""
+    if irregularity is not None and not irregularity.periodic:
+        start, end = max(start, float(irregularity.x[0])), min(end, float(irregularity.x[-1]))
+    s = start + STEP * np.arange(int(math.floor((end - start) / STEP)) + 1)
+    rows = np.zeros((len(ROWS), s.size))
+    rows[0] = s + s_origin
+    felt = {}
+    if irregularity is not None:
+        values = irregularity.at(s, ("alignment", "vertical", "cross_level", "gauge"))
+        slope = irregularity.rate(s, 1.0, ("alignment",))["alignment"]
+        L = speed * FADE_IN
+        u = np.clip(s / L, 0.0, 1.0)
+        w = 0.5 - 0.5 * np.cos(np.pi * u)
+        dw = np.where((s > 0) & (s < L), 0.5 * np.pi / L * np.sin(np.pi * u), 0.0)
+        rows[1] = values["alignment"] * w
+        rows[2] = values["vertical"] * w
+        rows[3] = np.arctan(slope * w + values["alignment"] * dw)
+        rows[4] = np.arctan(values["cross_level"] * w / RAIL_SPACING)
+        rows[5] = values["gauge"] * w
+        felt = {name: values[name] * w for name in values}
+    return TrackTable(rows, float(s[0]), STEP, float(s_origin), felt)
