@@ -24,6 +24,7 @@ from .errors import ScenarioError
 from .integrators import INTEGRATORS
 from .io import read_text
 from .parameters import ParameterSet, load_preset, preset_names, suggest
+from .track.design import parse_sections, read_design
 from .track.spectra import SPECTRA
 from .units import parse_quantity
 
@@ -55,6 +56,8 @@ class Spec:
     def allowed(self) -> str:
         if self.kind == "choice":
             return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.kind == "sections":
+            return "a list of [[track.sections]] tables"
         parts = []
         if self.minimum is not None:
             parts.append(f"{'>' if self.strict_min else '>='} {self.minimum:g}")
@@ -101,6 +104,10 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "amplitude": Spec("quantity", 1e-3, "m", 0.0, help="amplitude of the lateral sinusoid (irregularity = 'sinusoid')"),
         "wavelength": Spec("quantity", 30.0, "m", 0.0, strict_min=True, help="wavelength of the lateral sinusoid (irregularity = 'sinusoid')"),
         "kick": Spec("quantity", 0.0, "m", help="initial lateral displacement of the leading wheelset (either sign)"),
+        "sections": Spec("sections", (), help="design track as [[track.sections]] (vehicle_mbs/track/design.py): kind = 'straight', "
+                         "'transition' (clothoid, linear cant ramp) or 'curve' with length, and for a curve radius, direction, cant; none = straight"),
+        "design": Spec("str", "", help="design file (distance, curvature, cant; CSV or TOML, vehicle_mbs/track/design.py) instead of track.sections; "
+                       "a relative path is relative to the scenario file"),
     },
     "run": {
         "speed": Spec("quantity", 350 / 3.6, "m/s", 0.0, 300.0, strict_min=True, help="running speed V"),
@@ -189,6 +196,8 @@ def _check(section: str, key: str, spec: Spec, value, source: str, from_set: boo
         if not isinstance(value, str):
             raise ScenarioError(f"{value!r} is not allowed; allowed: a string", source, k)
         return value
+    if spec.kind == "sections":
+        return parse_sections(value, source, k)
     if spec.kind == "int":
         if isinstance(value, bool) or not isinstance(value, int):
             raise ScenarioError(f"{value!r} is not allowed; allowed: a whole number", source, k)
@@ -287,6 +296,13 @@ def _check_files(sections: dict, source: str, from_set: set, folder: Path | None
         read_text(path, where, f"wheel_rail.{key}", "profile file")
         changes[key] = path
     sections["wheel_rail"] = dataclasses.replace(wr, **changes)
+    if track.design:
+        if track.sections:
+            raise ScenarioError("track.sections and track.design are both given; allowed: one of them", source, "track.design")
+        where = "--set" if ("track", "design") in from_set else source
+        path = track.design if where == "--set" else _rebase(track.design, folder)
+        read_design(path, "track.design", where)
+        sections["track"] = track = dataclasses.replace(track, design=path)
     if track.irregularity == "file":
         where = "--set" if ("track", "file") in from_set else source
         if not track.file:

@@ -38,6 +38,7 @@ import numpy as np
 
 from ..vehicle.description import MOTIONS, TRACK, VehicleDescription
 from .forces import AxialElements, AxialSpec
+from .trolley import ROTATIONS, TRANSLATIONS, Trolleys
 from .wheel_rail import ConicityContact
 
 #: coordinate label suffix of each motion (Rxyz node coordinate order)
@@ -104,12 +105,9 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     ground = mbs.AddObject(eii.ObjectGround())
-    ground_node = mbs.AddNode(eii.NodePointGround())
-    ground_coordinate = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
     clock = {"static": False}
 
-    def trolley(mbs_, t, itemNumber, offset):
-        return 0.0 if clock["static"] else speed * t
+    trolleys = Trolleys(speed, clock)
 
     bodies = {b.name: b for b in d.bodies}
     nodes, objects, markers = {}, {}, {}
@@ -131,12 +129,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
             markers[key] = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=objects[body], localPosition=local))
         return markers[key]
 
-    def lock_to_track(body, motion):
-        coordinate = MOTIONS.index(motion)
-        marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nodes[body], coordinate=coordinate))
-        extra = {"offsetUserFunction": trolley} if motion == "x" else {}
-        mbs.AddObject(eii.CoordinateConstraint(name=f"lock_{body}_{motion}", markerNumbers=[ground_coordinate, marker], **extra))
-
+    held = {}  # body -> motions held to the track (by its trolley)
     for b in d.bodies:
         locked = list(b.locked)
         if b.name == d.reference_body and "x" not in locked:
@@ -144,20 +137,19 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         if not locked:
             continue
         if b.joint_to == TRACK or (b.name == d.reference_body and b.locked == ()):
-            for motion in locked:
-                lock_to_track(b.name, motion)
+            held[b.name] = locked
         else:
             if b.name == d.reference_body:
-                lock_to_track(b.name, "x")
+                held[b.name] = ["x"]
             axes = [1 if m in b.locked else 0 for m in MOTIONS]
             mbs.AddObject(eii.ObjectJointGeneric(name=f"joint_{b.name}", markerNumbers=[rigid_marker(b.joint_to, b.cg), rigid_marker(b.name, b.cg)],
                                                  constrainedAxes=axes))
-    wheelset_bodies = [w.body for w in d.wheelsets]
     if physics.normal == "rigid":
-        for name in wheelset_bodies:
-            for motion in ("z", "roll"):
-                if motion in bodies[name].free:
-                    lock_to_track(name, motion)
+        for w in d.wheelsets:
+            held.setdefault(w.body, []).extend(m for m in ("z", "roll") if m in bodies[w.body].free)
+    ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+    for name, motions in held.items():
+        _hold_to_trolley(mbs, trolleys, ground_marker, rigid_marker(name, bodies[name].cg), name, bodies[name].cg, motions)
 
     preload_elements = {}
     for e in d.elements:
@@ -212,7 +204,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         node = mbs.GetNode(n)
         if node["nodeType"] == "GenericODE2":
             labels[mbs.GetNodeODE2Index(n)] = node["name"]
-    state = {"clock": clock, "g": g, "k_r": k_r}
+    state = {"clock": clock, "g": g, "k_r": k_r, "trolleys": trolleys}
     if axial is not None:  # global ODE2 index of each coordinate of the axial user object
         state["axial_columns"] = np.array([mbs.GetNodeODE2Index(nodes[name]) + k for name in rigid for k in range(6)]
                                           + [mbs.GetNodeODE2Index(node) for node in internal_nodes])
@@ -221,6 +213,32 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     model = Vehicle3D(SC, mbs, d, physics, speed, labels, nodes, axial, contact, preload_elements, state=state)
     model.build_time = time.perf_counter() - start
     return model
+
+
+def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) -> None:
+    """Hold `motions` of body `name` to its trolley (module trolley): the translations and the first
+    rotation in one ObjectJointGeneric, each further rotation in one of its own."""
+    k = trolleys.add(cg)
+    translations = tuple(m for m in motions if m in TRANSLATIONS)
+    rotations = [m for m in MOTIONS if m in ROTATIONS and m in motions]
+    groups = [(translations, rotations[:1])] + [((), [r]) for r in rotations[1:]]
+    for n, (moves, turns) in enumerate(groups):
+        if not moves and not turns:
+            continue
+        axes = [1 if m in moves or m in turns else 0 for m in MOTIONS]
+
+        def offset(mbs_, t, itemNumber, parameters, k=k, moves=moves):
+            return trolleys.offsets(k, t, moves)
+
+        mbs.AddObject(eii.ObjectJointGeneric(name=f"trolley_{name}_{n}", markerNumbers=[ground_marker, marker], constrainedAxes=axes,
+                                             offsetUserFunction=offset))
+
+
+def set_track(model, table) -> None:
+    """Put `model` on the track `table` (multibody.track.TrackTable): its contact and its trolleys."""
+    model.state["trolleys"].set_track(table)
+    if model.contact is not None:
+        model.contact.set_track(table)
 
 
 def _native_matrices(e):

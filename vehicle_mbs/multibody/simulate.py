@@ -30,6 +30,7 @@ import numpy as np
 
 from ..integrators import INTEGRATORS
 from . import track
+from .builder import set_track
 
 SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTEGRATORS.items()}
 
@@ -65,17 +66,27 @@ class Record:
 
 
 def set_scenario_track(model, scenario, duration: float) -> None:
-    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: straight,
-    with the irregularity from s = -(wheelbase spread) - 10 m to V duration + 10 m (multibody.track)."""
+    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: its design
+    (track.sections or track.design; straight without) with the irregularity, from s = -(wheelbase
+    spread) - 10 m to V duration + 10 m (multibody.track)."""
     from ..track import from_scenario
+    from ..track.design import from_scenario as design_of
 
-    if scenario.track.irregularity == "none":
+    design = design_of(scenario.track)
+    if scenario.track.irregularity == "none" and design is None:
         return
-    irr = from_scenario(scenario)
+    irr = None if scenario.track.irregularity == "none" else from_scenario(scenario)
+    set_design_track(model, design, irr, duration)
+
+
+def set_design_track(model, design, irregularity, duration: float) -> None:
+    """Put `model` on `design` (vehicle_mbs.track.design.Design or None) with `irregularity` (or None)
+    for a run of `duration` [s], s = 0 at the leading wheelset's start."""
     lead = leading_wheelset(model)
     bodies = {b.name: b for b in model.description.bodies}
     spread = bodies[lead].cg[0] - min(bodies[w.body].cg[0] for w in model.description.wheelsets)
-    model.contact.set_track(track.straight(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0]))
+    table = track.laid(design, irregularity, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0])
+    set_track(model, table)
 
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:

@@ -9,10 +9,13 @@ rows `ROWS` (X, Y, Z of O [m], psi_t, phi_t [rad], g [m]); the kernels interpola
 (`kernels.track_frame`: Hermite in the plane from the heading, linear otherwise) and find each
 wheelset's distance by projecting its centre onto the centre line.
 
-Straight design track along x with irregularities (vehicle_mbs.track): O = (s + s_origin,
-alignment, vertical level), psi_t = alignment slope, phi_t = atan(cross level / RAIL_SPACING), faded in
-over the first V * FADE_IN metres by a raised-cosine ramp. s = 0 is the leading wheelset's start; the
-ground frame's x is the vehicle frame's, so s = x - s_origin on straight track. SI units.
+Design track (vehicle_mbs.track.design: straights, clothoids, curves, cant) with irregularities
+(vehicle_mbs.track): O = design centre line (shifted by s_origin along x) + alignment along the
+design normal + vertical level along z; psi_t = design heading + alignment slope; phi_t =
+-atan(cant / RAIL_SPACING) + atan(cross level / RAIL_SPACING) (cant raises the right rail); the
+irregularity faded in over the first V * FADE_IN metres by a raised-cosine ramp. s = 0 is the
+leading wheelset's start, the design's origin; the ground frame's x is the vehicle frame's, so
+s = x - s_origin on the straight before a curve. SI units.
 """
 
 from __future__ import annotations
@@ -64,14 +67,27 @@ def ideal(s_origin: float = 0.0) -> TrackTable:
 
 
 def straight(irregularity, speed: float, start: float, end: float, s_origin: float) -> TrackTable:
-    """Straight design track with `irregularity` (a vehicle_mbs.track.TrackIrregularity or None) over
-    s in [start, end] [m] (clipped to where a non-periodic irregularity is defined), faded in over
-    s = 0 .. speed * FADE_IN [m/s * s]."""
+    """Straight design track with `irregularity` (see `laid`)."""
+    return laid(None, irregularity, speed, start, end, s_origin)
+
+
+def laid(design, irregularity, speed: float, start: float, end: float, s_origin: float) -> TrackTable:
+    """The track of `design` (a vehicle_mbs.track.design.Design; None: straight along x) with
+    `irregularity` (a vehicle_mbs.track.TrackIrregularity or None) over s in [start, end] [m]
+    (clipped to where a non-periodic irregularity is defined), the irregularity faded in over
+    s = 0 .. speed * FADE_IN [m/s * s]: the alignment along the design's normal (the heading gets
+    its slope), the vertical level along z, the roll atan(cant / RAIL_SPACING) plus the cross level's."""
     if irregularity is not None and not irregularity.periodic:
         start, end = max(start, float(irregularity.x[0])), min(end, float(irregularity.x[-1]))
     s = start + STEP * np.arange(int(math.floor((end - start) / STEP)) + 1)
     rows = np.zeros((len(ROWS), s.size))
-    rows[0] = s + s_origin
+    if design is None:
+        rows[0] = s + s_origin
+        heading = np.zeros(s.size)
+    else:
+        X, Y, heading = design.centre_line(s)
+        rows[0], rows[1], rows[3] = X + s_origin, Y, heading
+        rows[4] = -np.arctan(design.cant_at(s) / RAIL_SPACING)
     felt = {}
     if irregularity is not None:
         values = irregularity.at(s, ("alignment", "vertical", "cross_level", "gauge"))
@@ -80,10 +96,12 @@ def straight(irregularity, speed: float, start: float, end: float, s_origin: flo
         u = np.clip(s / L, 0.0, 1.0)
         w = 0.5 - 0.5 * np.cos(np.pi * u)
         dw = np.where((s > 0) & (s < L), 0.5 * np.pi / L * np.sin(np.pi * u), 0.0)
-        rows[1] = values["alignment"] * w
+        offset = values["alignment"] * w
+        rows[0] -= offset * np.sin(heading)
+        rows[1] += offset * np.cos(heading)
         rows[2] = values["vertical"] * w
-        rows[3] = np.arctan(slope * w + values["alignment"] * dw)
-        rows[4] = np.arctan(values["cross_level"] * w / RAIL_SPACING)
+        rows[3] += np.arctan(slope * w + values["alignment"] * dw)
+        rows[4] += np.arctan(values["cross_level"] * w / RAIL_SPACING)
         rows[5] = values["gauge"] * w
         felt = {name: values[name] * w for name in values}
     return TrackTable(rows, float(s[0]), STEP, float(s_origin), felt)
