@@ -2,8 +2,11 @@
 
 Method: a time-domain run-in. The vehicle starts on a straight (its static equilibrium), runs
 through a clothoid with a linear cant ramp into a circular curve of radius R and cant e at constant
-speed V, and the steady state is the mean over the last `average` seconds, when every body has
-been on the circular part for at least `settle` seconds. Why not a steady-state solve: the model
+speed V, and the steady state is the Hann-weighted mean over the last `average` seconds, when every body has
+been on the circular part for at least `settle` seconds. The car body sway (0.4 Hz, damping ratio
+about 0.07 for the type 2 vehicle) excited by the transition has not died out by then; the Hann
+window keeps what is left of it out of the mean (its side lobes are below 3 % beyond 2 / average
+[Hz]: 0.33 Hz for 6 s). Why not a steady-state solve: the model
 is in absolute coordinates (bodies really move along the curve, builder docstring), so steady
 curving is not a fixed point of its coordinates; a solve in a co-rotating frame would need a second
 formulation of the same equations. The run-in uses the model as it is and shows whether the steady
@@ -38,11 +41,11 @@ from ..track.design import Section, from_sections
 #: Integration step [s] (as benchmarks/bench_multibody.py; validation/curving.md compares 2 ms)
 STEP = 4e-3
 #: Time [s] every body spends on the circular part before the averaging window
-SETTLE = 4.0
+SETTLE = 6.0
 #: Length [s] of the averaging window
-AVERAGE = 2.0
+AVERAGE = 6.0
 #: Clothoid length as running time [s] (the cant ramp's rate is e V / (V TRANSITION_TIME))
-TRANSITION_TIME = 2.0
+TRANSITION_TIME = 4.0
 #: Straight before the transition [m]
 RUN_IN = 20.0
 
@@ -183,11 +186,16 @@ def _steady(model, rec, average: float, direction: float) -> dict:
             samples[key].append(out["Qz" if key == "Q" else key])
     arr = {key: np.array(v) for key, v in samples.items()}
     half = max(1, len(use) // 2)
+    w = np.hanning(len(use) + 2)[1:-1]
+    w /= w.sum()
+
+    def mean(x):
+        return np.tensordot(w, x, axes=(0, 0))
+
     drift = {"lateral_shift_mm": 1e3 * _drift(arr["y"], half), "angle_of_attack_mrad": 1e3 * _drift(arr["attack"], half),
              "Y_kN": 1e-3 * _drift(arr["Y"], half), "carbody_lateral_acceleration_m_s2": _drift(arr["a_q"], half)}
-    return {"wheelsets": names, "y": arr["y"].mean(axis=0), "attack": arr["attack"].mean(axis=0), "Q": arr["Q"].mean(axis=0),
-            "Y": arr["Y"].mean(axis=0), "Fx": arr["Fx"].mean(axis=0), "Fy": arr["Fy"].mean(axis=0), "xi": arr["xi"].mean(axis=0),
-            "eta": arr["eta"].mean(axis=0), "carbody_lateral_acceleration": float(arr["a_q"].mean()), "drift": drift}
+    return {"wheelsets": names, **{key: mean(arr[key]) for key in ("y", "attack", "Q", "Y", "Fx", "Fy", "xi", "eta")},
+            "carbody_lateral_acceleration": float(mean(arr["a_q"])), "drift": drift}
 
 
 def _drift(x: np.ndarray, half: int) -> float:
