@@ -1,11 +1,12 @@
 """The 3-D multibody vehicle (issue 12, item 7): real-time factor of the type 2 vehicle with linear
 creep (conicity contact, full physics: gravity, elastic contact, gyroscopic moment) at 350 km/h on a
-TB/T 3352 track, and the time to build, find the equilibrium, linearise and solve the eigenvalues.
+TB/T 3352 track, and the time to build, find the equilibrium, linearise and solve the eigenvalues;
+a 2 km run with a curve at 200 km/h (issue 15), against the same run on straight track.
 
 The step is 4 ms: validation/multibody_time_domain.md shows the kicked-run hunting eigenvalue within
 2.0e-3 of the linearisation at 4 ms (4.5e-4 at 2 ms, 1.7e-4 at 1 ms): enough for hunting and
 stability; ride accelerations up to 30 Hz need 1 ms. Goals: >= 10 x faster than real
-time; build + equilibrium + linearisation + eigenvalues < 0.5 s. `main()` returns rows
+time (>= 5 x for the curve run); build + equilibrium + linearisation + eigenvalues < 0.5 s. `main()` returns rows
 (name, value, goal, detail) like benchmarks/run_all.py.
 """
 
@@ -23,7 +24,9 @@ from vehicle_mbs.mbs.linearize import eigen  # noqa: E402
 from vehicle_mbs.multibody.builder import FULL, build  # noqa: E402
 from vehicle_mbs.multibody.crosscheck import description_of  # noqa: E402
 from vehicle_mbs.multibody.linearize import equilibrium, linearize, split  # noqa: E402
-from vehicle_mbs.multibody.simulate import set_scenario_track, simulate  # noqa: E402
+from vehicle_mbs.multibody.simulate import set_design_track, set_scenario_track, simulate  # noqa: E402
+from vehicle_mbs.track import from_scenario  # noqa: E402
+from vehicle_mbs.track.design import Section, from_sections  # noqa: E402
 from vehicle_mbs.analysis.multibody_growth import kicked_model  # noqa: E402
 from vehicle_mbs.scenario import load_scenario  # noqa: E402
 
@@ -63,8 +66,41 @@ def bench_run(repeat: int = 2):
              f"wall {best.wall_time:.2f} s (best of {repeat}), status {best.status}, load {os.getloadavg()[0]:.1f}")]
 
 
+#: the curve case of issue 15: 2 km at 200 km/h with a 3000 m curve, 150 mm cant, on TB/T 3352 irregularity
+CURVE_SPEED = 200 / 3.6
+CURVE_SECTIONS = (Section("straight", 200.0), Section("transition", 200.0), Section("curve", 1000.0, 3000.0, 1.0, 0.15),
+                  Section("transition", 200.0), Section("straight", 400.0))
+
+
+def bench_curve(repeat: int = 2):
+    """Real-time factor of the 2 km curve run, with a straight run of the same length in the same
+    call as the baseline (ratio curve / straight), wall and CPU time (the machine is shared)."""
+    sc = load_scenario(SCENARIO, ["track.irregularity=tbt3352"])
+    design = from_sections(CURVE_SECTIONS)
+    duration = design.length / CURVE_SPEED
+    out = {}
+    for name, d in (("curve", design), ("straight", None)):
+        best = None
+        for _ in range(repeat):
+            model = kicked_model(sc, FULL, CURVE_SPEED)
+            set_design_track(model, d, from_scenario(sc), duration)
+            cpu = time.process_time()
+            rec = simulate(model, duration, STEP, 200.0)
+            cpu = time.process_time() - cpu
+            if best is None or rec.wall_time < best[0].wall_time:
+                best = (rec, cpu)
+        out[name] = best
+    rec, cpu = out["curve"]
+    base, base_cpu = out["straight"]
+    return [("3-D model: real-time factor, 2 km with a 3000 m curve at 200 km/h [-]", rec.real_time_factor, ">= 5",
+             f"type2, TB/T 3352, full physics, step {STEP * 1e3:g} ms, {duration:.1f} s simulated, wall {rec.wall_time:.2f} s, "
+             f"CPU {cpu:.2f} s (real-time factor on CPU time {duration / cpu:.2f}), best of {repeat}, status {rec.status}; "
+             f"the same run on straight track: wall {base.wall_time:.2f} s, CPU {base_cpu:.2f} s; ratio curve / straight "
+             f"{rec.wall_time / base.wall_time:.2f} (wall), {cpu / base_cpu:.2f} (CPU); load {os.getloadavg()[0]:.1f}")]
+
+
 def main():
-    rows = bench_linearisation() + bench_run()
+    rows = bench_linearisation() + bench_run() + bench_curve()
     for name, value, goal, detail in rows:
         print(f"| {name} | {value:.3g} | {goal} | {detail} |")
     return rows

@@ -26,6 +26,7 @@ SI units.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -37,6 +38,7 @@ from ..multibody.crosscheck import build_scenario
 from ..multibody.simulate import set_design_track, simulate
 from ..multibody.track import RAIL_SPACING
 from ..track.design import Section, from_sections
+from ..vehicle.description import TRACK
 
 #: Integration step [s] (as benchmarks/bench_multibody.py; validation/curving.md compares 2 ms)
 STEP = 4e-3
@@ -200,6 +202,17 @@ def _steady(model, rec, average: float, direction: float) -> dict:
 
 def _drift(x: np.ndarray, half: int) -> float:
     return float(np.abs(x[:half].mean(axis=0) - x[half:].mean(axis=0)).max()) if len(x) > 1 else 0.0
+
+
+def free_wheelset(description):
+    """The first wheelset of `description` alone, free in lateral, bounce, roll and yaw, held to the
+    track in longitudinal (its trolley) and pitch: the rigid wheelset of the closed form
+    y = l0 r0 / (lambda R) (validation/curving.md)."""
+    w = description.wheelsets[0]
+    b = description.body(w.body)
+    body = dataclasses.replace(b, free=("y", "z", "roll", "yaw"), joint_to=TRACK)
+    return dataclasses.replace(description, name="free wheelset", bodies=(body,), elements=(), wheelsets=(w,), reference_body=b.name,
+                               description="one wheelset without suspension").validate()
 
 
 def sweep(scenario, radius: float, cant: float, speeds=None, radii=None, direction: float = 1.0, progress=None, **kwargs) -> list:

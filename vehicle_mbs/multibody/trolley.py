@@ -54,14 +54,14 @@ class Trolleys:
         """The joint offsets of trolley k at time t [s]: the trolley origin in the trolley frame for
         the held translations (0 for free ones) [m] and its Rxyz angles [rad]."""
         t = 0.0 if self.clock["static"] else t
-        key = (k, t)
+        key = (k, t, translations)
         hit = self._cache.get(key)
         if hit is None:
-            if len(self._cache) > 64:
+            if len(self._cache) > 256:
                 self._cache.clear()
-            hit = self._cache[key] = self._pose(k, t)
-        local, angles = hit
-        return [local[i] if m in translations else 0.0 for i, m in enumerate(TRANSLATIONS)] + angles
+            local, angles = self._pose(k, t)
+            hit = self._cache[key] = [local[i] if m in translations else 0.0 for i, m in enumerate(TRANSLATIONS)] + angles
+        return hit
 
     def _pose(self, k: int, t: float):
         x, y, z = self.refs[k]
