@@ -365,6 +365,9 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
     if sections["run"].model == "multibody" and sections["wheel_rail"].contact != "conicity":
         raise ScenarioError(f"{sections['wheel_rail'].contact!r} is not allowed with run.model = 'multibody'; allowed: 'conicity' "
                             "(profile contact on the 3-D model is not built yet)", source, "wheel_rail.contact")
+    if (track.sections or track.design) and sections["run"].model != "multibody":
+        raise ScenarioError(f"{sections['run'].model!r} is not allowed with track.sections or track.design; allowed: 'multibody' "
+                            "(the lateral model runs on straight track)", source, "run.model")
     if track.f_min >= track.f_max:
         raise ScenarioError(f"{track.f_min:g} Hz is not allowed; allowed: below track.f_max ({track.f_max:g} Hz)", source, "track.f_min")
     folder = Path(source).resolve().parent if Path(source).is_file() else None

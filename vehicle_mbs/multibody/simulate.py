@@ -143,16 +143,16 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
-    state = {"row": 0, "step": 0, "stop": None}
+    state = {"row": 0, "last": -1, "stop": None}
 
     def pre_step(mbs_, t):
         t = t - step
-        k = state["step"]
-        state["step"] = k + 1
+        k = int(round(t / step))  # the step's number from its time: a step the solver repeats with a smaller size is recorded once
         if state["stop"] is not None:
             return False
-        if k % stride:
+        if k % stride or k <= state["last"]:
             return True
+        state["last"] = k
         q = np.asarray(mbs_.systemData.GetODE2Coordinates())
         if not np.all(np.isfinite(q)):
             state["stop"] = ("diverged", f"non-finite state at t = {t:.3f} s")
