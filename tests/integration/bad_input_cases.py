@@ -12,6 +12,8 @@ from __future__ import annotations
 import os
 
 FAST = ["--set", 'run.duration="0.2 s"']
+#: the options the curving command needs
+CURVE = ["--radius", "3000 m", "--cant", "150 mm"]
 
 #: Scenario files made by make_bad_files: name -> bytes.
 SCENARIO_FILES = {
@@ -65,6 +67,17 @@ SCENARIO_FILES = {
     "rail_garbage.toml": b'format = 1\n[wheel_rail]\nrail_profile = "garbage.txt"\n',
     "rail_dir.toml": b'format = 1\n[wheel_rail]\nrail_profile = "adir"\n',
     "rail_number.toml": b"format = 1\n[wheel_rail]\nrail_profile = 60\n",
+    # designed track (vehicle_mbs/track/design.py)
+    "sections_kind.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "spiral"\nlength = "100 m"\n',
+    "sections_radius.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "curve"\nlength = "400 m"\n'
+                            b'radius = "-5 m"\ndirection = "left"\ncant = "150 mm"\n',
+    "sections_cant.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "curve"\nlength = "400 m"\n'
+                          b'radius = "3000 m"\ndirection = "left"\ncant = "500 mm"\n',
+    "sections_unit.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "straight"\nlength = 100\n',
+    "sections_lateral.toml": b'format = 1\n[[track.sections]]\nkind = "straight"\nlength = "100 m"\n',
+    "design_missing.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "nowhere.csv"\n',
+    "design_header.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "design_header.csv"\n',
+    "design_order.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "design_order.csv"\n',
 }
 
 #: Other files made by make_bad_files (referenced by the scenarios above or by --set).
@@ -79,6 +92,8 @@ DATA_FILES = {
     "latin1.txt": "# profil \xe9\n0 0\n1 1\n2 2\n3 3\n".encode("latin-1"),
     "garbage.txt": b"this is not\na profile\n",
     "afile": b"a regular file\n",
+    "design_header.csv": b"s, kappa, e\n0, 0, 0\n100, 0, 0\n",
+    "design_order.csv": b"distance [m], curvature [1/m], cant [mm]\n0, 0, 0\n100, 0, 0\n50, 0, 0\n",
 }
 
 
@@ -147,9 +162,13 @@ def _scenario_cases():
         ("info", "nowhere.toml", "nowhere.toml"),
         ("modes", "adir", "adir"),
     ]
+    rows += [("curving", "sections_kind.toml", "track.sections[0].kind"), ("run", "sections_radius.toml", "track.sections[0].radius"),
+             ("info", "sections_cant.toml", "500 mm"), ("modes", "sections_unit.toml", "has no unit"),
+             ("run", "sections_lateral.toml", "run.model"), ("curving", "design_missing.toml", "nowhere.csv"),
+             ("run", "design_header.toml", "header"), ("info", "design_order.toml", "non-decreasing")]
     out = []
     for command, name, fragment in rows:
-        extra = ["-o", "{out}/good.h5"] if command in ("run", "optimise") else []
+        extra = ["-o", "{out}/good.h5"] if command in ("run", "optimise") else CURVE if command == "curving" else []
         out.append((f"{command}-{name}", [command, "{bad}/" + name, *extra], fragment))
     return out
 
@@ -292,6 +311,19 @@ _OPTION_CASES = [
     ("bifurcation", ["--output", "{out}/b.txt"], "--output"),
     ("bifurcation", ["-o", "{out}"], "--output"),
     ("bifurcation", ["--plot", "{out}/b.xyz"], "--plot"),
+    ("curving", ["--radius", "3000", "--cant", "150 mm"], "--radius"),
+    ("curving", ["--radius", "0 m", "--cant", "150 mm"], "--radius"),
+    ("curving", ["--radius", "3000 m", "--cant", "400 mm"], "--cant"),
+    ("curving", ["--radius", "3000 m", "--cant", "150 kg"], "--cant"),
+    ("curving", ["--radius", "3000 m"], "--cant"),
+    ("curving", [*CURVE, "--speed", "2000 km/h"], "--speed"),
+    ("curving", [*CURVE, "--direction", "up"], "--direction"),
+    ("curving", [*CURVE, "--speeds", "200 km/h"], "--speeds"),
+    ("curving", [*CURVE, "--speeds", "200 km/h,x"], "--speeds"),
+    ("curving", [*CURVE, "--speeds", "100 km/h,200 km/h", "--radii", "1000 m,2000 m"], "--radii"),
+    ("curving", [*CURVE, "--radii", "1000 m,-2 m"], "--radii"),
+    ("curving", [*CURVE, "--speeds", "100 km/h,200 km/h", "--plot", "{out}/c.xyz"], "--plot"),
+    ("curving", [*CURVE, "--set", "wheel_rail.contact=profiles"], "wheel_rail.contact"),
     ("vehicle", ["-o", "{out}/v.txt"], "--output"),
     ("vehicle", ["-o", "{out}"], "--output"),
     ("vehicle", ["-o", "{bad}/afile/v.toml"], "--output"),

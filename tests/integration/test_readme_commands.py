@@ -27,8 +27,9 @@ SHORTER = {
 #: Documented non-zero statuses (README): crosscheck exits 1 if worse than its tolerance.
 ALLOWED_STATUS = {"crosscheck": (0, 1)}
 #: Too slow for `make test` even shortened: the nonlinear ramps and runs of bifurcation (minutes) and
-#: the bracketing of kicked runs of critical-speed --method time-domain (about 30 s of CPU).
-SLOW = ("bifurcation", "time-domain")
+#: the bracketing of kicked runs of critical-speed --method time-domain (about 30 s of CPU), the
+#: run-ins of curving (17 s simulated per curve, tests/integration/test_curving.py runs a short one).
+SLOW = ("bifurcation", "time-domain", "curving")
 
 
 def readme_lines() -> list[list[str]]:

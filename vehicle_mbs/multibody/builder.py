@@ -2,14 +2,16 @@
 
 Forward motion: absolute coordinates. Every body is a NodeRigidBodyRxyz (6 coordinates: the
 displacement [m] of its centre of gravity from the reference position and Tait-Bryan angles
-[rad]) that starts with the running velocity V along x; the reference body (the car body) follows
-a prescribed trolley, x = x_0 + V t (a coordinate constraint with an offset user function). Why
-absolute motion and not a frame moving at V: on curved track the bodies then really move along
-the curve, and centrifugal and gravity effects follow from the rigid-body equations instead of
-correction terms; the trolley becomes a point moving along the track centre line.
+[rad]) that starts with the running velocity V along x (on the straight where every run starts);
+the reference body (the car body) is held longitudinally to a kinematic trolley that moves along
+the track centre line at V (module trolley). Why absolute motion and not a frame moving at V: on
+curved track the bodies really move along the curve, and centrifugal and gravity effects follow
+from the rigid-body equations instead of correction terms. The Rxyz angles are singular only at a
+pitch of 90 degrees; a heading of any size (the yaw, the last rotation) is regular.
 
 - Motions a body does not have (its description's `free`) are held to `joint_to`: to the track by
-  coordinate constraints (x by the trolley's motion), to another body by an ObjectJointGeneric
+  the body's own trolley (the wheelsets' pitch, and with rigid normal contact their bounce and roll,
+  in the track frame at the body's distance), to another body by an ObjectJointGeneric
   at the body's centre of gravity (e.g. a motor that only moves laterally on its frame).
 - Bushings, spring-dampers along an axis and torsion bars: Exudyn's native
   ObjectConnectorRigidBodySpringDamper (C++), stiffness and damping matrices k a a^T, c a a^T in the

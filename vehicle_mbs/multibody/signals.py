@@ -4,6 +4,8 @@ accelerations; SI units. The names follow the lateral model's trace where the qu
 - carbody_acc_front / rear [m/s^2]: lateral acceleration of the car body floor (height `floor`
   above top of rail) above the front / rear frame's centre;
 - frame_acc [m/s^2] (bogie): lateral acceleration of each frame's centre of gravity;
+  (both horizontal, across the design track: along y on straight track, normal to the design
+  heading on a curve, where they include the centripetal V^2/R);
 - wheelset_y_rel [m] (wheelset): lateral displacement relative to the track centre line;
 - wheel_load Q [N], wheel_lateral_force Y [N] (wheel: w1L, w1R, ...): vertical and lateral contact
   force on each wheel (track frame, Y positive to the left; with rigid normal contact Q is not
@@ -53,6 +55,16 @@ def spec(model) -> tuple[dict, dict]:
     return out, {k: v for k, v in dims.items() if v}
 
 
+def _lateral(model, points, a) -> np.ndarray:
+    """The horizontal component of accelerations a (n, 3) [m/s^2] across the design track at the
+    ground points (n, 3) [m]: a_y on straight track, on a curve the normal to the design heading."""
+    track = model.contact.track if model.contact is not None else None
+    if track is None or track.design is None:
+        return a[:, 1]
+    h = track.design_heading(track.distance(points))
+    return -np.sin(h) * a[:, 0] + np.cos(h) * a[:, 1]
+
+
 def compute(model, record, rows: slice, floor: float) -> dict:
     """The signals of `spec(model)` for the samples `rows` of a simulate.Record [SI]; floor [m] the
     car body floor height above top of rail."""
@@ -73,9 +85,10 @@ def compute(model, record, rows: slice, floor: float) -> dict:
         for name, x in (("carbody_acc_front", xs[0]), ("carbody_acc_rear", xs[-1])):
             r = np.einsum("kij,j->ki", st.R, np.array([x - car.cg[0], 0.0, floor - car.cg[2]]))
             a = qdd[:, cols[:3]] + np.cross(alpha, r) + np.cross(st.omega, np.cross(st.omega, r))
-            out[name] = a[:, 1]
+            out[name] = _lateral(model, np.asarray(car.cg) + q[:, cols[:3]] + r, a)
     if frames:
-        out["frame_acc"] = np.stack([qdd[:, ix[f"{f}.y"]] for f in frames], axis=1)
+        out["frame_acc"] = np.stack([_lateral(model, np.asarray(bodies[f].cg) + q[:, [ix[f"{f}.{c}"] for c in "xyz"]],
+                                              qdd[:, [ix[f"{f}.{c}"] for c in "xyz"]]) for f in frames], axis=1)
     contact = model.contact
     if contact is not None and d.wheelsets:
         Y = record.wheel_lateral_force[rows].reshape(len(t), -1)
@@ -83,7 +96,10 @@ def compute(model, record, rows: slice, floor: float) -> dict:
                    wheel_lateral_force=Y, axle_lateral_force=Y[:, 0::2] + Y[:, 1::2],
                    creepage_longitudinal=record.creepage_longitudinal[rows].reshape(len(t), -1),
                    creepage_lateral=record.creepage_lateral[rows].reshape(len(t), -1))
-        s = q[:, ix[f"{leading_wheelset(model)}.x"]]  # distance of the leading wheelset from its start
+        lead = leading_wheelset(model)  # its distance from its start: along x on straight track, projected on a curve
+        s = q[:, ix[f"{lead}.x"]]
+        if contact.track.design is not None:
+            s = contact.track.distance(np.asarray(bodies[lead].cg) + q[:, [ix[f"{lead}.{c}"] for c in "xyz"]])
         for component in ("alignment", "cross_level", "gauge"):
             out[f"track_{component}"] = contact.track.at(s, component)
     if "yaw_damper_stroke" in names:

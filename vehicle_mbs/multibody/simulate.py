@@ -1,9 +1,10 @@
 """Time integration of the 3-D vehicle: track input, solver settings, recording, stop conditions.
 
-- Track input: the scenario's irregularity (vehicle_mbs.track) as a sampled track frame
-  (multibody.track: s = 0 at the leading wheelset's start position, faded in over the first
-  V * FADE_IN metres), read by every wheelset at its own distance (absolute coordinates: no delays
-  to compute). Alignment with its slope (the
+- Track input: the scenario's design (track.sections or track.design: straights, clothoids,
+  curves, cant; vehicle_mbs.track.design) with its irregularity (vehicle_mbs.track) as a sampled
+  track frame (multibody.track: s = 0 at the leading wheelset's start position, the irregularity
+  faded in over the first V * FADE_IN metres), read by every wheelset and trolley at its own
+  distance (absolute coordinates: no delays to compute). Alignment with its slope (the
   rails' heading), vertical level, cross level and gauge deviation; with rigid normal contact the
   vertical components are not felt (the constraints hold the wheelsets on the design track).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay

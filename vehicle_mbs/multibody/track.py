@@ -41,13 +41,31 @@ class TrackTable:
     """Sampled track: `rows` (len(ROWS), n) every ds [m] from s0 [m]; an empty table (n = 0) is the
     ideal straight track along x. s_origin [m]: ground x of the distance s = 0. `irregularity`: the
     irregularity's components at the same samples as felt (faded in) [m] (alignment, vertical,
-    cross_level, gauge), for the trace."""
+    cross_level, gauge), for the trace; `design`: the design laid (None: straight)."""
 
     rows: np.ndarray
     s0: float = 0.0
     ds: float = STEP
     s_origin: float = 0.0
     irregularity: dict = field(default_factory=dict)
+    design: object = None
+
+    def design_heading(self, s) -> np.ndarray:
+        """Heading [rad] of the design (vehicle_mbs.track.design.Design; 0 without) at distances s [m]."""
+        return np.zeros(np.shape(s)) if self.design is None else self.design.heading_at(s)
+
+    def distance(self, points) -> np.ndarray:
+        """Distance s [m] along the centre line of each ground point (n, 2 or 3) [m] (the projection of
+        kernels.track_frame, each from the previous one)."""
+        from .kernels import track_frame
+
+        rows = np.ascontiguousarray(self.rows, dtype=float)
+        O, Rt = np.empty(3), np.empty((3, 3))
+        out = np.empty(len(points))
+        s = math.nan
+        for i, p in enumerate(points):
+            s = out[i] = track_frame(rows, self.s0, self.ds, self.s_origin, float(p[0]), float(p[1]), s, O, Rt)[0]
+        return out
 
     def at(self, s, component: str) -> np.ndarray:
         """The irregularity `component` [m] at distances s [m] (zero outside the table or without one)."""
@@ -104,4 +122,4 @@ def laid(design, irregularity, speed: float, start: float, end: float, s_origin:
         rows[4] += np.arctan(values["cross_level"] * w / RAIL_SPACING)
         rows[5] = values["gauge"] * w
         felt = {name: values[name] * w for name in values}
-    return TrackTable(rows, float(s[0]), STEP, float(s_origin), felt)
+    return TrackTable(rows, float(s[0]), STEP, float(s_origin), felt, design)
