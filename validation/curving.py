@@ -38,7 +38,7 @@ from _common import OUTPUTS, SCENARIO, header, run, write_report  # noqa: E402
 
 PATHS = ("vehicle_mbs/multibody", "vehicle_mbs/analysis/curving.py", "vehicle_mbs/track", "vehicle_mbs/vehicle", "vehicle_mbs/parameters",
          "scenarios")
-WHEELSET_CASES = ((1000.0, 20.0), (3000.0, 40.0))  # radius [m], speed [m/s]; no cant
+WHEELSET_CASES = ((1000.0, 20.0), (3000.0, 20.0))  # radius [m], speed [m/s]; no cant (at 40 m/s the free wheelset hunts)
 RADIUS, CANT = 3000.0, 0.15
 SPEEDS_KMH = (150.0, 180.0, 200.0, 220.0, 250.0)
 RADII = (2000.0, 3000.0, 4500.0, 7000.0)
@@ -80,6 +80,8 @@ def main() -> int:
     e_zero = float(np.interp(0.0, ea[::-1], ee[::-1]))
     e_eq = RAIL_SPACING * V_SWEEP ** 2 / (g * RADIUS)
 
+    runs = [r for *_, r in wheelset] + speeds + radii + cants + [fine]
+    ok_runs = all(r.status == "complete" for r in runs)
     ok_shift = all(abs(y - yc) / yc <= TOL_SHIFT for _, _, y, yc, _ in wheelset)
     ok_aq = all(abs(r.carbody_lateral_acceleration - r.lateral_acceleration_closed_form) <= TOL_AQ for r in speeds + radii + cants)
     ok_vb = abs(v_zero - v_b) / v_b <= TOL_VB
@@ -105,7 +107,8 @@ def main() -> int:
     for R, V, y, yc, r in wheelset:
         L.append(f"| {R:g} | {V:g} | {y * 1e3:.4f} | {yc * 1e3:.4f} | {abs(y - yc) / yc:.1e} | {r.attack[0] * 1e3:+.4f} | "
                  f"{r.Y.sum() * 1e-3:.4f} | {fw.bodies[0].mass * V ** 2 / R * 1e-3:.4f} |")
-    L += ["\nThe lateral force the rails give the free wheelset equals its mass times V^2/R: with no suspension, the lateral "
+    L += ["\nA free wheelset has no yaw stiffness: it hunts at low speed (at 40 m/s on this wheelset the run diverged within 4 s), "
+          "so the cases run at 20 m/s. The lateral force the rails give the free wheelset equals its mass times V^2/R: with no suspension, the lateral "
           "creep force that carries it comes from a small angle of attack, and the longitudinal creepages vanish only at the "
           "pure-rolling shift.\n",
           f"## 2. Vehicle over speed, R = {RADIUS:g} m, cant {CANT * 1e3:g} mm (goals: a_q within {TOL_AQ} m/s^2, balance speed "
@@ -161,8 +164,8 @@ def main() -> int:
           "contact on the 3-D vehicle (flange contact in the 600 m and 1200 m curves) and the benchmark vehicles' data. What "
           "is reproduced here are the closed forms above.\n"]
     write_report(__file__, "\n".join(L) + "\n")
-    ok = ok_shift and ok_aq and ok_vb and ok_cant and ok_force
-    print(f"{seconds:.0f} s; shift {'ok' if ok_shift else 'FAIL'}, a_q {'ok' if ok_aq else 'FAIL'}, balance speed {'ok' if ok_vb else 'FAIL'}, "
+    ok = ok_runs and ok_shift and ok_aq and ok_vb and ok_cant and ok_force
+    print(f"{seconds:.0f} s; runs {'complete' if ok_runs else 'NOT ALL COMPLETE'}, shift {'ok' if ok_shift else 'FAIL'}, a_q {'ok' if ok_aq else 'FAIL'}, balance speed {'ok' if ok_vb else 'FAIL'}, "
           f"cant {'ok' if ok_cant else 'FAIL'}, force balance {'ok' if ok_force else 'FAIL'}")
     return 0 if ok else 1
 

@@ -1,6 +1,7 @@
 """`vehicle-mbs curving`: quasi-static curving of the 3-D vehicle in a constant curve with cant
 (vehicle_mbs.analysis.curving: run-in through a clothoid, mean of the steady state), optionally
-swept over speeds (--speeds, at --radius) or radii (--radii, at --speed), with a plot of each sweep."""
+swept over speeds (--speeds, at --radius) or radii (--radii, at --speed), with a plot of each sweep.
+Exit status 1 if a run did not complete (it diverged: its means are not a steady state)."""
 
 from __future__ import annotations
 
@@ -91,6 +92,8 @@ def run(args, scenario) -> dict:
         path = _plot_path(args, scenario, over)
         if path is not None:
             out[f"{over}_plot"] = save_figure(plot_curving_sweep(results, over), path)
+    runs = [out["steady"]] + out.get("speed_sweep", []) + out.get("radius_sweep", [])
+    out["_exit_status"] = 0 if all(r["status"] == "complete" for r in runs) else 1
     return out
 
 
