@@ -109,7 +109,7 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "integrator": Spec("choice", "generalized-alpha", choices=tuple(INTEGRATORS), help="time integrator"),
         "sample_rate": Spec("quantity", 200.0, "Hz", 0.0, strict_min=True, help="output sample rate"),
         "model": Spec("choice", "lateral", choices=RUN_MODELS, help="time-domain model: 'lateral' (one generic node per body, "
-                      "conicity or profile contact) or 'multibody' (the 3-D vehicle of docs/vehicle-description.md, conicity contact)"),
+                      "conicity or profile contact) or 'multibody' (the 3-D vehicle of docs/vehicle-description.md, conicity or per-wheel profile contact)"),
     },
     "stability": {
         "max_frequency": Spec("quantity", 10.0, "Hz", 0.0, strict_min=True, help="modes above this are not hunting candidates"),
@@ -346,9 +346,6 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
         raise ScenarioError(f"{run.sample_rate:g} Hz is above the integration rate 1/run.step = {1 / run.step:g} Hz; "
                             f"allowed: <= {1 / run.step:g} Hz", "--set" if ("run", "sample_rate") in from_set else source, "run.sample_rate")
     track = sections["track"]
-    if sections["run"].model == "multibody" and sections["wheel_rail"].contact != "conicity":
-        raise ScenarioError(f"{sections['wheel_rail'].contact!r} is not allowed with run.model = 'multibody'; allowed: 'conicity' "
-                            "(profile contact on the 3-D model is not built yet)", source, "wheel_rail.contact")
     if track.f_min >= track.f_max:
         raise ScenarioError(f"{track.f_min:g} Hz is not allowed; allowed: below track.f_max ({track.f_max:g} Hz)", source, "track.f_min")
     folder = Path(source).resolve().parent if Path(source).is_file() else None

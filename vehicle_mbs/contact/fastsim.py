@@ -41,7 +41,6 @@ small relative error; F itself beyond R = 1). Accuracy and cost: docs/model.md.
 
 from __future__ import annotations
 
-import bisect
 import hashlib
 import math
 import os
@@ -50,6 +49,7 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 NX = NY = 40
 _R_LINEAR = 1e-6  # radius [-] evaluated for the R = 0 node (FASTSIM is linear there to 1e-6)
@@ -176,10 +176,9 @@ class FastsimTable:
         self.radii = np.asarray(s.radii)
         self.theta = np.linspace(0.0, 0.5 * np.pi, s.n_theta)
         self.psi = np.linspace(-0.5 * np.pi, 0.5 * np.pi, s.n_psi)
-        self._par, self._perp = (v.ravel().tolist() for v in self.values)  # plain floats for `scalar`
-        self._radii = self.radii.tolist()
+        self._par, self._perp = (np.ascontiguousarray(v.ravel(), dtype=float) for v in self.values)  # for `lookup`
         nr, nR, nt, npsi = self.values.shape[1:]
-        self._dims = (nr, nR, nt, npsi, nR * nt * npsi, nt * npsi, npsi)
+        self._dims = np.array([nr, nR, nt, npsi, nR * nt * npsi, nt * npsi, npsi], dtype=np.int64)
         self._lr0, self._dlr = float(self.log_ratio[0]), float(self.log_ratio[1] - self.log_ratio[0])
 
     @staticmethod
@@ -214,40 +213,53 @@ class FastsimTable:
         return sx * (-res[0] * c - res[1] * s), sy * (-res[0] * s + res[1] * c)
 
     def scalar(self, ux: float, uy: float, us: float, ratio: float) -> tuple[float, float]:
-        """(F_x, F_y)/(mu N) [-] for one contact: the same interpolation in plain Python (hot path)."""
-        sx = -1.0 if ux < 0.0 else 1.0
-        sy = -1.0 if uy < 0.0 else 1.0
-        ux, uy = float(ux * sx), float(uy * sy)
-        rho = math.hypot(ux, uy)
-        w = float(us * sy) * FULL_SLIP * math.sqrt(0.5 * (1.0 + 1.0 / (ratio * ratio)))
-        c, sn = (ux / rho, uy / rho) if rho > 0.0 else (1.0, 0.0)  # cos, sin theta
-        nr, nR, nt, npsi, s0, s1, s2 = self._dims
-        f = max((math.log(ratio) - self._lr0) / self._dlr, 0.0)  # uniform in log(a/b)
-        i0 = min(int(f), nr - 2)
-        t0 = min(f - i0, 1.0)
-        radii = self._radii
-        R = min(math.hypot(rho, w), radii[-1])
-        i1 = min(bisect.bisect_right(radii, R) - 1, nR - 2)
-        t1 = (R - radii[i1]) / (radii[i1 + 1] - radii[i1])
-        f = math.atan2(uy, ux) * ((nt - 1) / (0.5 * math.pi))
-        i2 = min(int(f), nt - 2)
-        t2 = f - i2
-        f = (math.atan2(w, rho) + 0.5 * math.pi) * ((npsi - 1) / math.pi)
-        i3 = min(int(f), npsi - 2)
-        t3 = f - i3
-        P, Q = self._par, self._perp
-        base = i0 * s0 + i1 * s1 + i2 * s2 + i3
-        par = perp = 0.0
-        for j0, w0 in ((base, 1.0 - t0), (base + s0, t0)):
-            for j1, w1 in ((j0, w0 * (1.0 - t1)), (j0 + s1, w0 * t1)):
-                for j, wt in ((j1, w1 * (1.0 - t2)), (j1 + s2, w1 * t2)):
-                    p0, q0 = P[j], Q[j]
-                    par += wt * (p0 + t3 * (P[j + 1] - p0))
-                    perp += wt * (q0 + t3 * (Q[j + 1] - q0))
-        if R < 1.0:
-            par *= R
-            perp *= R
-        return sx * (-par * c - perp * sn), sy * (-par * sn + perp * c)
+        """(F_x, F_y)/(mu N) [-] for one contact: the same interpolation compiled (`lookup`, hot path)."""
+        return lookup(self._par, self._perp, self.radii, self._lr0, self._dlr, self._dims, float(ux), float(uy), float(us), float(ratio))
+
+
+@njit(cache=True)
+def lookup(P, Q, radii, lr0, dlr, dims, ux, uy, us, ratio):
+    """(F_x, F_y)/(mu N) [-] of one contact from a FastsimTable's flattened values P (along), Q
+    (across the creepage direction), its radii, log-ratio axis (lr0, dlr) and dims (FastsimTable)."""
+    sx = -1.0 if ux < 0.0 else 1.0
+    sy = -1.0 if uy < 0.0 else 1.0
+    ux, uy = ux * sx, uy * sy
+    rho = math.hypot(ux, uy)
+    w = us * sy * FULL_SLIP * math.sqrt(0.5 * (1.0 + 1.0 / (ratio * ratio)))
+    if rho > 0.0:
+        c, sn = ux / rho, uy / rho  # cos, sin theta
+    else:
+        c, sn = 1.0, 0.0
+    nr, nR, nt, npsi, s0, s1, s2 = dims
+    f = max((math.log(ratio) - lr0) / dlr, 0.0)  # uniform in log(a/b)
+    i0 = min(int(f), nr - 2)
+    t0 = min(f - i0, 1.0)
+    R = min(math.hypot(rho, w), radii[-1])
+    i1 = min(np.searchsorted(radii, R, side="right") - 1, nR - 2)
+    t1 = (R - radii[i1]) / (radii[i1 + 1] - radii[i1])
+    f = math.atan2(uy, ux) * ((nt - 1) / (0.5 * math.pi))
+    i2 = min(int(f), nt - 2)
+    t2 = f - i2
+    f = (math.atan2(w, rho) + 0.5 * math.pi) * ((npsi - 1) / math.pi)
+    i3 = min(int(f), npsi - 2)
+    t3 = f - i3
+    base = i0 * s0 + i1 * s1 + i2 * s2 + i3
+    par = 0.0
+    perp = 0.0
+    for a0 in range(2):
+        w0 = t0 if a0 else 1.0 - t0
+        for a1 in range(2):
+            w1 = w0 * (t1 if a1 else 1.0 - t1)
+            for a2 in range(2):
+                wt = w1 * (t2 if a2 else 1.0 - t2)
+                j = base + a0 * s0 + a1 * s1 + a2 * s2
+                p0, q0 = P[j], Q[j]
+                par += wt * (p0 + t3 * (P[j + 1] - p0))
+                perp += wt * (q0 + t3 * (Q[j + 1] - q0))
+    if R < 1.0:
+        par *= R
+        perp *= R
+    return sx * (-par * c - perp * sn), sy * (-par * sn + perp * c)
 
 
 def build_table(spec: TableSpec = TableSpec()) -> FastsimTable:
@@ -310,7 +322,7 @@ def fastsim_table_forces(xi, eta, phi, N, mu, a, b, G, C11, C22, C23):
 
 
 def fastsim_table_scalar(xi, eta, phi, N, mu, a, b, G, C11, C22, C23) -> tuple[float, float]:
-    """`fastsim_table_forces` for floats (hot path; plain Python after the first call)."""
+    """`fastsim_table_forces` for floats (hot path; compiled look-up)."""
     limit = mu * N
     if limit <= 0.0:
         return 0.0, 0.0

@@ -15,9 +15,11 @@ correction terms; the trolley becomes a point moving along the track centre line
   ObjectConnectorRigidBodySpringDamper (C++), stiffness and damping matrices k a a^T, c a a^T in the
   frame of body A's marker. Yaw dampers (with their virtual masses and inerters), Maxwell dampers
   and bump stops: one vectorised ObjectGenericODE2 (`forces.AxialElements`).
-- Wheel-rail forces: one ObjectGenericODE2 over all wheelsets (`wheel_rail.ConicityContact`).
-  Normal contact `rigid` holds each wheelset's bounce and roll by constraints (the paper's model);
-  `elastic` uses the contact stiffness k_r per wheel.
+- Wheel-rail forces: one ObjectGenericODE2 over all wheelsets: the paper's conicity contact
+  (`wheel_rail.ConicityContact`; normal contact `rigid` holds each wheelset's bounce and roll by
+  constraints, the paper's model, `elastic` uses the contact stiffness k_r per wheel) or, given
+  `profiles`, the per-wheel contact of the real profiles (`profile_contact.ProfileContact`, elastic
+  Hertz normal contact).
 - Gravity on every body (`physics.gravity`). Preloads are not typed in: `level()` solves for the
   vertical preload of every suspension bushing with vertical stiffness and every elastic wheel
   contact such that the reference configuration is in equilibrium (least squares, minimum norm
@@ -38,6 +40,7 @@ import numpy as np
 
 from ..vehicle.description import MOTIONS, TRACK, VehicleDescription
 from .forces import AxialElements, AxialSpec
+from .profile_contact import ProfileContact, ProfileSetup
 from .wheel_rail import ConicityContact
 
 #: coordinate label suffix of each motion (Rxyz node coordinate order)
@@ -85,7 +88,7 @@ class Vehicle3D:
     labels: list
     nodes: dict
     axial: AxialElements | None
-    contact: ConicityContact | None
+    contact: ConicityContact | ProfileContact | None
     preload_elements: dict = field(default_factory=dict)
     state: dict = field(default_factory=dict)
     build_time: float = 0.0
@@ -96,9 +99,12 @@ class Vehicle3D:
 
 
 def build(description: VehicleDescription, speed: float, conicity: float, physics: Physics = FULL, k_r: float = 5e8,
-          g: float = 9.81, stroke_mass: float = 0.0) -> Vehicle3D:
+          g: float = 9.81, stroke_mass: float = 0.0, profiles: ProfileSetup | None = None) -> Vehicle3D:
     """Assemble the Exudyn model of `description` running at `speed` [m/s] with equivalent conicity
-    `conicity` [-]; k_r [N/m] contact stiffness per wheel (elastic normal contact); g [m/s^2]."""
+    `conicity` [-] (conicity contact) or on `profiles` (per-wheel profile contact: physics.normal
+    must be 'elastic'); k_r [N/m] contact stiffness per wheel (elastic conicity contact); g [m/s^2]."""
+    if profiles is not None and physics.normal != "elastic":
+        raise ValueError(f"profile contact has elastic (Hertz) normal contact only, not {physics.normal!r}")
     start = time.perf_counter()
     d = description
     SC = exu.SystemContainer()
@@ -198,9 +204,14 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     contact = None
     if d.wheelsets:
         ws = d.wheelsets
-        contact = ConicityContact([bodies[w.body].cg for w in ws], [w.r0 for w in ws], [w.l0 for w in ws], [w.f_xi for w in ws],
-                                  [w.f_eta for w in ws], [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r,
-                                  physics.gyroscopic, physics.roll_creepage)
+        refs = [bodies[w.body].cg for w in ws]
+        if profiles is not None:
+            contact = ProfileContact(refs, profiles.table, profiles.creep, profiles.friction, [w.spin_inertia for w in ws], speed,
+                                     physics.gyroscopic)
+        else:
+            contact = ConicityContact(refs, [w.r0 for w in ws], [w.l0 for w in ws], [w.f_xi for w in ws], [w.f_eta for w in ws],
+                                      [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r, physics.gyroscopic,
+                                      physics.roll_creepage)
         mbs.AddObject(eii.ObjectGenericODE2(name="wheel_rail", nodeNumbers=[nodes[w.body] for w in ws], forceUserFunction=contact.force))
     mbs.Assemble()
     labels = [""] * mbs.systemData.ODE2Size()

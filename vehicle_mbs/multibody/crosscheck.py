@@ -20,12 +20,14 @@ import dataclasses
 import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
 
+from ..contact.geometry import table_from_scenario
 from ..linear.assembly import LinearModel
 from ..linear.modes import compute_modes, participation, select_hunting
 from ..mbs.linearize import mac
 from ..vehicle.paper import from_parameter_set
 from .builder import FULL, PAPER, Physics, build
 from .linearize import equilibrium, lateral_eigen
+from .profile_contact import ProfileSetup
 
 #: modes compared: all below this frequency [Hz] (real eigenvalues included)
 MAX_FREQUENCY = 20.0
@@ -45,8 +47,11 @@ def build_scenario(scenario, physics: Physics, speed: float | None = None, descr
     d = description if description is not None else description_of(scenario)
     wr = scenario.wheel_rail
     d = scaled_creep(d, wr.creep_scale)
+    profiles = None
+    if wr.contact == "profiles":
+        profiles = ProfileSetup(table_from_scenario(scenario), wr.creep, wr.friction)
     model = build(d, scenario.run.speed if speed is None else speed, wr.conicity, physics, k_r=scenario.vehicle.params.k_r,
-                  g=scenario.vehicle.params.g, stroke_mass=stroke_mass)
+                  g=scenario.vehicle.params.g, stroke_mass=stroke_mass, profiles=profiles)
     model.state["level"] = equilibrium(model)
     return model
 

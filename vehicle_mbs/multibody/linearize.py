@@ -162,7 +162,7 @@ def level(model) -> dict:
     for u, value in zip(unknowns, f):
         if isinstance(u, tuple):
             k = [w.body for w in d.wheelsets].index(u[0])
-            model.contact.preload[k, u[1]] = value / model.contact.k_r
+            model.contact.set_static_load(k, u[1], value)
             out[f"{u[0]}.{'LR'[u[1]]}"] = float(value)
         else:
             e = next(e for e in d.elements if e.name == u)

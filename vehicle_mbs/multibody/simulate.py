@@ -101,8 +101,9 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
              integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None) -> Record:
     """Integrate `model` (a builder.Vehicle3D in equilibrium) over `duration` [s] at `step` [s].
 
-    kick [m]: initial lateral displacement of the leading wheelset (with the roll that keeps both
-    wheels' contact, lambda kick / l0, so that the wheel loads start unchanged); clearance [m]: a wheelset further
+    kick [m]: initial lateral displacement of the leading wheelset (on elastic contact with the rise
+    and roll of rigid contact at that shift, `contact.kick_pose`, so that the wheel loads start
+    nearly unchanged); clearance [m]: a wheelset further
     than this from the track centre line stops the run as diverged; progress(k, n): called every
     few hundred steps.
     """
@@ -112,9 +113,10 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if kick and lead is not None:
         q0 = q0.copy()
         q0[model.index[f"{lead}.y"]] += kick
-        w = next(w for w in model.description.wheelsets if w.body == lead)
         if model.contact is not None and model.physics.normal == "elastic":
-            q0[model.index[f"{lead}.phi"]] += model.contact.conicity * kick / w.l0
+            rise, roll = model.contact.kick_pose([w.body for w in model.description.wheelsets].index(lead), kick)
+            q0[model.index[f"{lead}.z"]] += rise
+            q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
     s = settings(duration, step, spectral_radius)
     n_steps = int(s.timeIntegration.numberOfSteps)
@@ -127,30 +129,39 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
-    state = {"row": 0, "step": 0, "stop": None}
+    state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0}
+    dt_sample = stride * step
+    buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
 
     def pre_step(mbs_, t):
-        t = t - step
+        # Exudyn passes the end time of the coming step; the state is at its start: the previous
+        # step's end, or the same start again when the solver retries a step with a smaller one
+        start = state["start"] if t < state["end"] - 1e-12 else state["end"]
+        state["start"], state["end"] = start, t
         k = state["step"]
         state["step"] = k + 1
         if state["stop"] is not None:
             return False
-        if k % stride:
+        if start < state["next"] - 1e-6 * step:
             return True
+        state["next"] += dt_sample
         q = np.asarray(mbs_.systemData.GetODE2Coordinates())
         if not np.all(np.isfinite(q)):
-            state["stop"] = ("diverged", f"non-finite state at t = {t:.3f} s")
+            state["stop"] = ("diverged", f"non-finite state at t = {start:.3f} s")
             return False
         r = state["row"]
-        T[r], Q[r], QD[r], QDD[r] = t, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
+        if r == buffers[0].shape[0]:  # more samples than planned (retried steps): grow
+            buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
+        Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
+        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
         state["row"] = r + 1
         if contact is not None and n_ws:
-            out = contact.evaluate(t, q[cols], QD[r][cols])
-            load[r], lateral[r], xi[r], eta[r], y_rel[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
-            if np.abs(y_rel[r]).max() > clearance:
-                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {t:.3f} s")
+            out = contact.evaluate(start, q[cols], QDb[r][cols])
+            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
+            if np.abs(YRb[r]).max() > clearance:
+                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {start:.3f} s")
         if progress is not None and k % 500 == 0:
-            progress(k, n_steps)
+            progress(min(k, n_steps), n_steps)
         return state["stop"] is None
 
     mbs.SetPreStepUserFunction(pre_step)
@@ -179,8 +190,8 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if ok is False and state["stop"] is None:
         status, message = "diverged", f"the solver failed at t = {mbs.systemData.GetTime():.3f} s"
     r = state["row"]
-    return Record(T[:r], Q[:r], QD[:r], QDD[:r], list(model.labels), load[:r], lateral[:r], xi[:r], eta[:r], y_rel[:r], status,
-                  message, wall, state.get("signal"))
+    T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r] for b in buffers)
+    return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"))
 
 
 def leading_wheelset(model):

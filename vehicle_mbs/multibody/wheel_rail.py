@@ -65,6 +65,15 @@ class ConicityContact:
         self._rows = np.ascontiguousarray(track.rows, dtype=float)
         self.s_last = np.full(self.k, np.nan)  # each wheelset's distance along the track at the last call [m]
 
+    def set_static_load(self, k: int, side: int, load: float) -> None:
+        """Static penetration of wheel (k, side) [m] that carries `load` [N] at the reference position."""
+        self.preload[k, side] = load / self.k_r
+
+    def kick_pose(self, k: int, y: float) -> tuple[float, float]:
+        """Rise [m] and roll [rad] that keep both wheels of wheelset k shifted by y [m] on their
+        cones: 0 and lambda y / l0."""
+        return 0.0, self.conicity * y / self.l0[k]
+
     def _call(self, q, qd):
         t = self.track
         kernels.conicity_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, t.s0, t.ds, t.s_origin,

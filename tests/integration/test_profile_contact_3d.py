@@ -1,0 +1,87 @@
+"""Per-wheel profile contact on the 3-D vehicle (multibody.profile_contact): static loads, mirror
+symmetry, continuity across the tread-to-flange transition, saturation of the creep forces."""
+
+import numpy as np
+import pytest
+
+from vehicle_mbs.contact.geometry import table_from_scenario
+from vehicle_mbs.multibody.builder import FULL
+from vehicle_mbs.multibody.crosscheck import build_scenario
+from vehicle_mbs.multibody.profile_contact import ProfileContact
+from vehicle_mbs.scenario import load_scenario
+
+pytestmark = pytest.mark.integration
+SCENARIO = "scenarios/paper_350kmh.toml"
+SPEED = 250 / 3.6
+
+
+@pytest.fixture(scope="module")
+def sc():
+    return load_scenario(SCENARIO, ["wheel_rail.contact=profiles", "wheel_rail.creep=shen-hedrick-elkins"])
+
+
+@pytest.fixture(scope="module")
+def contact(sc):
+    """One wheelset at the origin carrying 65 kN per wheel (no Exudyn model)."""
+    c = ProfileContact([[0.0, 0.0, 0.43]], table_from_scenario(sc), "shen-hedrick-elkins", 0.35, [1200.0], SPEED)
+    for side in (0, 1):
+        c.set_static_load(0, side, 65e3)
+    return c
+
+
+def _state(y=0.0, z=0.0, phi=0.0, psi=0.0, vy=0.0, vpsi=0.0):
+    q = np.array([0.0, y, z, phi, 0.0, psi])
+    qd = np.array([SPEED, vy, 0.0, 0.0, 0.0, vpsi])
+    return q, qd
+
+
+def test_the_wheels_carry_the_weight_at_rest(sc):
+    """Source: statics. Sum of Q = weight of the 19-body vehicle to 1e-6, left = right to 1e-9."""
+    model = build_scenario(sc, FULL, SPEED)
+    q = np.asarray(model.mbs.systemData.GetODE2Coordinates())
+    qd = np.asarray(model.mbs.systemData.GetODE2Coordinates_t())
+    cols = model.state["contact_columns"]
+    out = model.contact.evaluate(0.0, q[cols], qd[cols])
+    p = sc.vehicle.params
+    weight = (p.m_c + 2 * p.m_f + 4 * (p.m_m + p.m_w)) * p.g
+    assert abs(out["Qz"].sum() - weight) / weight < 1e-6
+    assert np.allclose(out["Qz"][:, 0], out["Qz"][:, 1], rtol=1e-9)
+    assert np.allclose(out["Y"][:, 0], -out["Y"][:, 1], rtol=1e-9)
+
+
+def test_mirrored_state_gives_mirrored_forces(contact):
+    """Symmetric profiles: y, roll, yaw and their rates change sign -> lateral force, roll and yaw
+    moments change sign, the others stay, left and right wheels swap (rel. 1e-9)."""
+    rng = np.random.default_rng(3)
+    flip = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+    for _ in range(20):
+        q, qd = _state(y=rng.uniform(-6e-3, 6e-3), z=rng.uniform(-3e-5, 3e-5), phi=rng.uniform(-2e-3, 2e-3),
+                       psi=rng.uniform(-3e-3, 3e-3), vy=rng.uniform(-0.1, 0.1), vpsi=rng.uniform(-0.05, 0.05))
+        a = contact.evaluate(0.0, q, qd)
+        b = contact.evaluate(0.0, q * flip, qd * flip)
+        scale = np.abs(a["Q"]).max()
+        assert np.abs(b["Q"][0] - flip * a["Q"][0]).max() <= 1e-9 * scale
+        assert np.allclose(b["Qz"][0], a["Qz"][0][::-1], rtol=1e-9, atol=1e-6)
+
+
+def test_forces_are_continuous_across_the_tread_to_flange_transition(contact):
+    """Lipschitz continuity: the largest change of the generalised forces between neighbouring
+    shifts over 5.5-7 mm (the flange comes into contact near 6.2 mm) shrinks in proportion to the
+    shift step (a jump would not shrink)."""
+    def largest_change(h):
+        y = np.arange(5.5e-3, 7.0e-3, h)
+        F = np.array([contact.evaluate(0.0, *_state(y=v, z=0.0))["Q"][0] for v in y])
+        return np.abs(np.diff(F, axis=0)).max(axis=0)
+
+    coarse, fine = largest_change(4e-6), largest_change(1e-6)
+    assert np.all(fine <= 0.5 * coarse + 1e-9 * np.abs(coarse).max())
+
+
+def test_creep_forces_saturate_at_the_friction_limit(contact):
+    """Shen-Hedrick-Elkins: a large lateral slip (0.5 m/s at 250 km/h) gives |F| = mu N per wheel
+    (F_x, F_y of the contact point with the larger load; one point on the tread here)."""
+    out = contact.evaluate(0.0, *_state(vy=0.5))
+    for side in (0, 1):
+        F = np.hypot(out["Fx"][0, side], out["Fy"][0, side])
+        N = out["N_A"][0, side] + out["N_B"][0, side]
+        assert F == pytest.approx(0.35 * N, rel=1e-3)

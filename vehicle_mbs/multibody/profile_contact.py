@@ -1,0 +1,227 @@
+"""Wheel-rail contact per wheel from the real profiles, on the 3-D vehicle (issue 13).
+
+Geometry: the rigid contact table of the profile set (vehicle_mbs.contact.geometry.ContactTable,
+over the lateral shift u of a wheelset without yaw on straight track) gives, per wheel, up to two
+contact points (the primary and the secondary, e.g. tread and flange) with rolling radius r,
+contact angle delta, lateral and vertical position (yc, zc) relative to the axle, Hertz constant
+kh, reference semi-axes a, b at N_ref and Kalker's C_ij, and the wheelset's rigid roll phi_w(u)
+and rise z_w(u). For the kernel each wheel's points are re-labelled A and B by continuity of
+their lateral position along u (the table's primary and secondary swap where rigid contact jumps
+from tread to flange), so that every column is continuous where the physics is.
+
+Per wheel i (sigma = +1 left, -1 right) of a wheelset in the track frame (multibody.track) with
+lateral shift y, rise dz from its reference height, roll phi and yaw psi relative to the track:
+
+- the wheel's shift relative to its own rail u_i = y - sigma g/2 (g the gauge deviation: each
+  rail moves outward by g/2), at which the side's columns are read;
+- vertical gap of point j: gap_j = G_j(u_i) + dz + phi yc_j - p_i, with
+  G_j = gap2_j - (z_w + phi_w yc_j) the gap of point j when the wheelset is at (u, 0, 0)
+  (gap2 = 0 at the primary point) and p_i the static approach of the wheel (set by the levelling:
+  the wheel carries its static load at the reference position);
+- normal force: elastic Hertz contact N_j = kh_j d_j^1.5 for a penetration d_j = -gap_j cos(delta_j)
+  > 0, along the rail's normal (0, -sigma sin(delta), cos(delta)) of the track frame. Why elastic and
+  not rigid (constraints holding bounce and roll on the rigid table's z_w(u), phi_w(u)): the
+  normal loads then follow the wheelset's roll and bounce, the cross level and the suspension's
+  dynamics without constraint equations that Exudyn would need as user constraints of a tabulated
+  function; two-point contact is two independent Hertz springs, continuous across the
+  tread-to-flange transition; and the wheel load Q is a force of the model, not a reaction. The
+  contact's stiffness (about 1.5 N/d: 1.5e9 N/m at 70 kN) is integrated by the implicit solver;
+- creepages at point j from the 3-D velocity of the wheel's material point at the contact
+  (non-spinning wheelset with nominal rolling Omega = V / r_nom about its axle, r_nom the centred
+  rolling radius): xi = v_x / V, eta = v . (0, cos delta, sigma sin delta) / V,
+  spin = omega . n / V [1/m] (track frame, rails at rest);
+- creep forces (F_x, F_eta) by the scenario's law (kalker-linear, shen-hedrick-elkins, polach,
+  fastsim: vehicle_mbs.elements.creep, compiled) with the semi-axes scaled to N, a b ~ N^(2/3):
+  f11, f22 ~ N^(2/3), f23 ~ N; friction limit mu N. The spin moment M_z is not applied (the creep
+  laws return forces only);
+- the forces F_x e_x + F_eta t + N n act at the contact point; the wheelset gets their sum and
+  their moments about its centre; plus the spin's gyroscopic moment -I_y Omega (omega x e).
+
+Outputs per wheel: Y, Q [N] (lateral and vertical force on the wheel from the rail, track frame),
+N of both points [N], creepages and forces of the point with the larger N, its lateral position
+yc [m] and contact angle delta [rad], y and psi of the wheelset relative to the track, u [m].
+SI units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..contact.geometry import NO_GAP
+from ..contact.kalker import kalker_coefficients
+from . import profile_kernel as pk
+from .track import TrackTable, ideal
+
+#: profile_kernel.OUT entries returned per wheel by `evaluate`, under these names
+NAMES = {"Y": "Y", "Q": "Qz", "N_A": "N_A", "N_B": "N_B", "xi": "xi", "eta": "eta", "spin": "spin", "Fx": "Fx", "Feta": "Fy",
+         "yc": "yc", "delta": "delta", "u": "u"}
+
+
+@dataclass(frozen=True)
+class ProfileSetup:
+    """What the builder needs for profile contact: the ContactTable of the profile set, the creep law
+    (a name of profile_kernel.LAW_CODES) and the friction coefficient mu [-]."""
+
+    table: object
+    creep: str
+    friction: float
+
+
+def _point_columns(t, side: str, secondary: bool) -> dict:
+    """POINT columns of the table's primary (or secondary) point of one side over u."""
+    G = float(t.meta["settings"]["shear_modulus"])
+    Q = float(t.meta["settings"]["wheel_load"])
+    tag = f"2_{side}" if secondary else f"_{side}"
+    delta, yc = t[f"delta{tag}"], t[f"yc{tag}"]
+    a, b = t[f"a{tag}"], t[f"b{tag}"]
+    if secondary:
+        C11, C22, C23 = kalker_coefficients(a / b)
+        gap0 = t[f"gap2_{side}"]
+    else:
+        C11, C22, C23 = t[f"C11_{side}"], t[f"C22_{side}"], t[f"C23_{side}"]
+        gap0 = np.zeros_like(delta)
+    ab = a * b
+    return {"gap": gap0 - (t["z_w"] + t["phi_w"] * yc), "r": t[f"r{tag}"], "sin": np.sin(delta), "cos": np.cos(delta), "yc": yc,
+            "zc": t[f"zc{tag}"], "kh": t[f"kh{tag}"], "N_ref": Q / np.cos(delta), "f11": G * ab * C11, "f22": G * ab * C22,
+            "f23": G * ab**1.5 * C23, "ratio": a / b}
+
+
+def kernel_table(table) -> np.ndarray:
+    """(2, n, len(SIDE)) per-side columns of a ContactTable for the kernel: points A and B
+    re-labelled by continuity of yc (module docstring); where the table has no secondary point the
+    missing one is a copy of the other with no stiffness (kh = 0), so that a point that jumps from
+    one label to the other hands its load over within one table step."""
+    n = table.y.size
+    out = np.zeros((2, n, len(pk.SIDE)))
+    npt = len(pk.POINT)
+    for s, side in enumerate("LR"):
+        one = np.column_stack([_point_columns(table, side, False)[c] for c in pk.POINT])
+        two = np.column_stack([_point_columns(table, side, True)[c] for c in pk.POINT])
+        # two-point contact where the flange takes part (one of the points steeper than the flange angle);
+        # the tread's own secondary minima near the centre are left to the primary point (see below)
+        steep = float(table.meta["settings"]["flange_angle"])
+        has_two = (table[f"gap2_{side}"] < 0.5 * NO_GAP) & ((table[f"delta_{side}"] > steep) | (table[f"delta2_{side}"] > steep))
+        yc, kh = pk.POINT.index("yc"), pk.POINT.index("kh")
+        A, B = np.empty_like(one), np.empty_like(two)
+        prev = [one[0, yc], math.nan]  # lateral position of tracks A and B at the last row (NaN: no point)
+        for i in range(n):
+            if has_two[i]:
+                keep = _distance(one[i, yc], prev[0]) + _distance(two[i, yc], prev[1])
+                swap = _distance(one[i, yc], prev[1]) + _distance(two[i, yc], prev[0])
+                A[i], B[i] = (one[i], two[i]) if keep <= swap else (two[i], one[i])
+                prev = [A[i, yc], B[i, yc]]
+                continue
+            on_A = _distance(one[i, yc], prev[0]) <= _distance(one[i, yc], prev[1])
+            A[i], B[i] = one[i], one[i]
+            (B if on_A else A)[i, kh] = 0.0  # the missing point: same geometry, no stiffness
+            prev = [one[i, yc], math.nan] if on_A else [math.nan, one[i, yc]]
+        out[s, :, 0] = table["phi_w"]
+        out[s, :, 1:1 + npt] = A
+        out[s, :, 1 + npt:] = B
+    return np.ascontiguousarray(out)
+
+
+def _distance(x: float, y: float) -> float:
+    """|x - y| [m] of two points' lateral positions; 1 mm if only one of them exists, 0 if neither."""
+    if math.isnan(x) and math.isnan(y):
+        return 0.0
+    if math.isnan(x) or math.isnan(y):
+        return 1e-3
+    return abs(x - y)
+
+
+class ProfileContact:
+    """Per-wheel profile contact of k wheelsets (module docstring).
+
+    refs (k, 3) [m] centre reference positions (their height is the centred axle height); table: the
+    ContactTable of the profile set; creep: a name of profile_kernel.LAW_CODES; friction mu [-];
+    spin_inertia [kg m^2] per wheelset; speed [m/s]; gyroscopic: the spin's gyroscopic moment.
+    The track is set by `set_track`; the static approach of each wheel by `set_static_load`.
+    """
+
+    normal = "elastic"
+
+    def __init__(self, refs, table, creep: str, friction: float, spin_inertia, speed: float, gyroscopic: bool = True):
+        self.refs = np.asarray(refs, dtype=float)
+        self.k = len(self.refs)
+        self.table = table
+        self.tab = kernel_table(table)
+        self.y0, self.dy = float(table.y[0]), float(table.y[1] - table.y[0])
+        self.law = pk.LAW_CODES.index(creep)
+        self.creep, self.mu, self.speed, self.gyroscopic = creep, float(friction), float(speed), bool(gyroscopic)
+        self.I_y = np.asarray(spin_inertia, dtype=float)
+        centre = table.at(0.0)
+        self.r_nom = np.full(self.k, 0.5 * (centre.r_L + centre.r_R))
+        self.h0 = self.refs[:, 2].copy()
+        self.preload = np.zeros((self.k, 2))  # static vertical approach per wheel [m] (set_static_load)
+        if self.law == pk.LAW_CODES.index("fastsim"):
+            from ..contact.fastsim import fastsim_table
+
+            ft = fastsim_table()
+            self._fs = (ft._par, ft._perp, ft.radii, ft._lr0, ft._dlr, ft._dims)
+        else:
+            self._fs = (np.zeros(2), np.zeros(2), np.zeros(2), 0.0, 1.0, np.zeros(7, dtype=np.int64))
+        self._Q = np.zeros(6 * self.k)
+        self._wheel = np.zeros((self.k, 2, len(pk.OUT)))
+        self.set_track(ideal())
+
+    def set_track(self, track: TrackTable) -> None:
+        """The track the wheelsets run on (multibody.track.TrackTable)."""
+        self.track = track
+        self._rows = np.ascontiguousarray(track.rows, dtype=float)
+        self.s_last = np.full(self.k, np.nan)
+
+    def set_static_load(self, k: int, side: int, load: float) -> None:
+        """Static approach of wheel (k, side) [m] such that its points carry the vertical load [N] at
+        the centred reference position (Hertz, both points of the side's row at u = 0)."""
+        row = np.empty(len(pk.SIDE))
+        pk._row(self.tab, side, self.y0, self.dy, 0.0, row)
+        npt = len(pk.POINT)
+
+        def vertical(p):
+            total = 0.0
+            for j in range(2):
+                o = 1 + j * npt
+                pen = (p - row[o]) * row[o + 3]
+                total += row[o + 6] * max(pen, 0.0) ** 1.5 * row[o + 3]
+            return total - load
+
+        if load <= 0.0:
+            self.preload[k, side] = 0.0
+            return
+        hi = 1e-4
+        while vertical(hi) < 0.0:
+            hi *= 2.0
+        self.preload[k, side] = brentq(vertical, min(row[1], row[1 + npt]) - 1e-9, hi, xtol=1e-15)
+
+    def kick_pose(self, k: int, y: float) -> tuple[float, float]:
+        """Rise [m] and roll [rad] of rigid contact at shift y [m] (the table's z_w, phi_w)."""
+        state = self.table.at(y)
+        return float(state.z_w), float(state.phi_w)
+
+    def _call(self, q, qd):
+        t = self.track
+        P, Qf, radii, lr0, dlr, dims = self._fs
+        pk.profile_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, t.s0, t.ds, t.s_origin, self.s_last,
+                           self.refs, self.tab, self.y0, self.dy, self.h0, self.r_nom, self.preload, self.I_y, self.speed, self.mu,
+                           self.law, P, Qf, radii, lr0, dlr, dims, self.gyroscopic, self._Q, self._wheel)
+
+    def evaluate(self, t, q, qd):
+        """Per wheelset and wheel (k, 2) the outputs of `NAMES` (module docstring; Qz the wheel load Q [N],
+        Fy the lateral creep force in the contact plane [N]), y_rel [m] and psi_rel [rad] (k,) of each
+        wheelset relative to the track, and the generalised forces Q (k, 6)."""
+        self._call(q, qd)
+        w = self._wheel
+        out = {name: w[:, :, pk.OUT.index(key)].copy() for key, name in NAMES.items()}
+        out["y_rel"] = w[:, 0, pk.OUT.index("y_rel")].copy()
+        out["psi_rel"] = w[:, 0, pk.OUT.index("psi_rel")].copy()
+        out["Q"] = self._Q.reshape(self.k, 6).copy()
+        return out
+
+    def force(self, mbs, t, itemNumber, q, qd):
+        self._call(q, qd)
+        return self._Q.copy()

@@ -1,0 +1,158 @@
+"""Compiled kernel of the per-wheel profile contact (multibody.profile_contact documents the physics).
+
+One call evaluates all wheelsets: track frame, per-wheel table look-up at the wheel's own shift,
+Hertz normal forces at up to two points per wheel, creepages from the 3-D velocity of the contact
+point, creep forces by the chosen law, and the generalised forces of the forces and moments
+applied at the contact points. SI units.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..contact.fastsim import lookup as fastsim_lookup
+from ..elements import creep
+from .kernels import _body, _cross, _to_track, track_frame
+
+#: Creep laws by kernel code (the order of `LAW_CODES`).
+LAW_CODES = ("kalker-linear", "shen-hedrick-elkins", "polach", "fastsim")
+_linear = njit(cache=True)(creep.kalker_linear)
+_she = njit(cache=True)(creep.shen_hedrick_elkins)
+_polach = njit(cache=True)(creep.polach)
+
+#: Columns of one contact point in the per-side table (`profile_contact.KernelTable`).
+POINT = ("gap", "r", "sin", "cos", "yc", "zc", "kh", "N_ref", "f11", "f22", "f23", "ratio")
+#: Per-side columns: the wheelset's rigid roll phi_w, then two points (A, B) of POINT each.
+SIDE = ("phi_w",) + tuple(f"{c}_A" for c in POINT) + tuple(f"{c}_B" for c in POINT)
+#: Per-wheel outputs (profile_contact.ProfileContact.evaluate names them).
+OUT = ("Y", "Q", "N_A", "N_B", "xi", "eta", "spin", "Fx", "Feta", "yc", "y_rel", "psi_rel", "delta", "u")
+
+
+@njit(cache=True)
+def _law(code, xi, eta, phi, f11, f22, f23, limit, ratio, fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims):
+    if code == 0:
+        return _linear(xi, eta, phi, f11, f22, f23, limit, ratio)
+    if code == 1:
+        return _she(xi, eta, phi, f11, f22, f23, limit, ratio)
+    if code == 2:
+        return _polach(xi, eta, phi, f11, f22, f23, limit, ratio)
+    if limit <= 0.0:
+        return 0.0, 0.0
+    fx, fy = fastsim_lookup(fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, f11 * xi / limit, f22 * eta / limit, f23 * phi / limit, ratio)
+    return fx * limit, fy * limit
+
+
+@njit(cache=True)
+def _row(tab, side, y0, dy, u, out):
+    """Interpolate side `side` (0 left, 1 right) of the kernel table at shift u [m] (clamped)."""
+    n = tab.shape[1]
+    t = (u - y0) / dy
+    if t < 0.0:
+        t = 0.0
+    elif t > n - 1.0:
+        t = n - 1.0
+    i = min(int(t), n - 2)
+    w = t - i
+    for c in range(tab.shape[2]):
+        a = tab[side, i, c]
+        out[c] = a + w * (tab[side, i + 1, c] - a)
+
+
+@njit(cache=True)
+def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
+                    fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, Qgen, wheel):
+    """Generalised forces Qgen (6 k) of k wheelsets and per wheel outputs wheel (k, 2, len(OUT)).
+
+    tab (2, n, len(SIDE)): per-side table over shifts y0 + dy i [m]; h0 [m] (k) the centred axle height
+    above the rail plane; r_nom [m] (k) the rolling radius of nominal rolling Omega = V / r_nom;
+    preload [m] (k, 2) the static vertical approach of each wheel; I_y [kg m^2] (k); V [m/s]; mu [-];
+    law: index into LAW_CODES (FASTSIM table arrays fs_* for law 3); gyro: spin gyroscopic moment."""
+    p, v, R, G, w, a = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
+    O, Rt, d, rel, ax, wt = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    wtt, b, rho, vc, vt, Ft, F, M, t = (np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3),
+                                        np.empty(3), np.empty(3), np.empty(3))
+    row = np.empty(tab.shape[2])
+    npt = len(POINT)
+    for k in range(refs.shape[0]):
+        _body(q, qd, k, refs, p, v, R, G, w, a)
+        s, gauge = track_frame(rows, s0, ds, s_origin, p[0], p[1], s_last[k], O, Rt)
+        s_last[k] = s
+        for i in range(3):
+            d[i] = p[i] - O[i]
+            ax[i] = R[i, 1]
+        _to_track(Rt, d, rel)
+        y_rel, dz = rel[1], rel[2] - h0[k]
+        _to_track(Rt, ax, d)
+        roll = math.asin(max(-1.0, min(1.0, d[2])))  # axle roll relative to the rail plane [rad]
+        psi_rel = math.atan2(-d[0], d[1])  # yaw relative to the track (angle of attack) [rad]
+        Omega = V / r_nom[k]
+        for i in range(3):
+            wt[i] = w[i] + Omega * R[i, 1]
+            M[i] = 0.0
+        _to_track(Rt, wt, wtt)
+        S0, S1, S2 = 0.0, 0.0, 0.0
+        for side in range(2):
+            sigma = 1.0 if side == 0 else -1.0
+            u = y_rel - sigma * 0.5 * gauge  # the wheel's shift relative to its own rail
+            _row(tab, side, y0, dy, u, row)
+            phi_w = row[0]
+            cw, sw = math.cos(phi_w), math.sin(phi_w)
+            Yw, Qw, Fxw, best = 0.0, 0.0, 0.0, -1.0
+            for j in range(2):
+                o = 1 + j * npt
+                gap = row[o] + dz + roll * row[o + 4] - preload[k, side]
+                sd, cd = row[o + 2], row[o + 3]
+                pen = -gap * cd
+                N = row[o + 6] * pen * math.sqrt(pen) if pen > 0.0 else 0.0
+                # contact point: the wheel's material point at the table's position, rolled back by phi_w
+                yc, zc = row[o + 4], row[o + 5]
+                b[0], b[1], b[2] = 0.0, yc * cw + zc * sw, -yc * sw + zc * cw
+                for i in range(3):
+                    rho[i] = R[i, 0] * b[0] + R[i, 1] * b[1] + R[i, 2] * b[2]
+                _cross(wt, rho, t)
+                for i in range(3):
+                    vc[i] = v[i] + t[i]
+                _to_track(Rt, vc, vt)
+                xi = vt[0] / V
+                eta = (vt[1] * cd + vt[2] * sigma * sd) / V
+                spin = (-wtt[1] * sigma * sd + wtt[2] * cd) / V
+                Fx, Fe = 0.0, 0.0
+                if N > 0.0:
+                    ratio_n = N / row[o + 7]
+                    k23 = ratio_n ** (2.0 / 3.0)
+                    Fx, Fe = _law(law, xi, eta, spin, row[o + 8] * k23, row[o + 9] * k23, row[o + 10] * ratio_n, mu * N, row[o + 11],
+                                  fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims)
+                # track-frame force: creep along x and the lateral tangent (0, cos, sigma sin), normal (0, -sigma sin, cos)
+                Ft[0] = Fx
+                Ft[1] = Fe * cd - N * sigma * sd
+                Ft[2] = Fe * sigma * sd + N * cd
+                for i in range(3):
+                    F[i] = Rt[i, 0] * Ft[0] + Rt[i, 1] * Ft[1] + Rt[i, 2] * Ft[2]
+                _cross(rho, F, t)
+                for i in range(3):
+                    M[i] += t[i]
+                S0 += F[0]
+                S1 += F[1]
+                S2 += F[2]
+                Yw += Ft[1]
+                Qw += Ft[2]
+                Fxw += Fx
+                if N > best:
+                    best = N
+                    out = wheel[k, side]
+                    out[4], out[5], out[6], out[8], out[9], out[12] = xi, eta, spin, Fe, yc, math.atan2(sd, cd)
+                wheel[k, side, 2 + j] = N
+            out = wheel[k, side]
+            out[0], out[1], out[7], out[10], out[11], out[13] = Yw, Qw, Fxw, y_rel, psi_rel, u
+        if gyro:
+            a0, a1, a2 = R[0, 1], R[1, 1], R[2, 1]
+            M[0] -= I_y[k] * Omega * (w[1] * a2 - w[2] * a1)
+            M[1] -= I_y[k] * Omega * (w[2] * a0 - w[0] * a2)
+            M[2] -= I_y[k] * Omega * (w[0] * a1 - w[1] * a0)
+        o6 = 6 * k
+        Qgen[o6], Qgen[o6 + 1], Qgen[o6 + 2] = S0, S1, S2
+        for j in range(3):
+            Qgen[o6 + 3 + j] = G[0, j] * M[0] + G[1, j] * M[1] + G[2, j] * M[2]
