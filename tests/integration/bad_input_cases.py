@@ -323,7 +323,7 @@ _OPTION_CASES = [
     ("curving", [*CURVE, "--speeds", "100 km/h,200 km/h", "--radii", "1000 m,2000 m"], "--radii"),
     ("curving", [*CURVE, "--radii", "1000 m,-2 m"], "--radii"),
     ("curving", [*CURVE, "--speeds", "100 km/h,200 km/h", "--plot", "{out}/c.xyz"], "--plot"),
-    ("curving", [*CURVE, "--set", "wheel_rail.contact=profiles"], "wheel_rail.contact"),
+    ("curving", [*CURVE, "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.rail_profile=nowhere.txt"], "wheel_rail.rail_profile"),
     ("vehicle", ["-o", "{out}/v.txt"], "--output"),
     ("vehicle", ["-o", "{out}"], "--output"),
     ("vehicle", ["-o", "{bad}/afile/v.toml"], "--output"),

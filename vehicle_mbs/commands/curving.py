@@ -62,9 +62,10 @@ def check(args, scenario) -> None:
     """Options and the plot path, before any computation."""
     from ..io import check_plot
 
-    if scenario.wheel_rail.contact != "conicity":
-        raise ScenarioError(f"{scenario.wheel_rail.contact!r} is not allowed; allowed: 'conicity' (the 3-D vehicle's contact)",
-                            scenario.source, "wheel_rail.contact")
+    if scenario.wheel_rail.contact == "profiles":
+        from ..contact import geometry_from_scenario
+
+        geometry_from_scenario(scenario)
     opts = _options(args, scenario)
     over = "speed" if opts["speeds"] else "radius" if opts["radii"] else None
     if over and _plot_path(args, scenario, over) is not None:
