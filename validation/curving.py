@@ -11,7 +11,7 @@ validation/curving.md.
    balance sum of all Y = M a_q (goal 2 % of M g sin(phi)).
 3. At 200 km/h: the radius sweep, and the cant at which a_q vanishes against the equilibrium cant
    e = RAIL_SPACING V^2 / (g R) (goal 2 mm).
-4. The step: 4 ms against 2 ms at one point.
+4. The step: 4 ms against 2 ms at one point; the same point with the profile contact.
 5. Published references (the Manchester benchmarks): what they need and why they are not reproduced.
 
 Run: python validation/curving.py
@@ -63,6 +63,7 @@ def main() -> int:
     radii = sweep(sc, RADIUS, CANT, radii=RADII, speed=V_SWEEP)
     cants = [curving(sc, RADIUS, e, V_SWEEP) for e in CANTS]
     fine = curving(sc, RADIUS, CANT, V_SWEEP, step=2e-3)
+    profiles = curving(sc.with_changes(wheel_rail={"contact": "profiles"}), RADIUS, CANT, V_SWEEP)
     base = next(r for r in speeds if abs(r.speed - V_SWEEP) < 1e-9)
     seconds = time.perf_counter() - start
     mass = sum(b.mass for b in d.bodies)
@@ -80,10 +81,10 @@ def main() -> int:
     e_zero = float(np.interp(0.0, ea[::-1], ee[::-1]))
     e_eq = RAIL_SPACING * V_SWEEP ** 2 / (g * RADIUS)
 
-    runs = [r for *_, r in wheelset] + speeds + radii + cants + [fine]
+    runs = [r for *_, r in wheelset] + speeds + radii + cants + [fine, profiles]
     ok_runs = all(r.status == "complete" for r in runs)
     ok_shift = all(abs(y - yc) / yc <= TOL_SHIFT for _, _, y, yc, _ in wheelset)
-    ok_aq = all(abs(r.carbody_lateral_acceleration - r.lateral_acceleration_closed_form) <= TOL_AQ for r in speeds + radii + cants)
+    ok_aq = all(abs(r.carbody_lateral_acceleration - r.lateral_acceleration_closed_form) <= TOL_AQ for r in speeds + radii + cants + [profiles])
     ok_vb = abs(v_zero - v_b) / v_b <= TOL_VB
     ok_cant = abs(e_zero - e_eq) <= TOL_CANT
     balance = [(r, sum(r.Y.sum(axis=1)), mass * r.lateral_acceleration_closed_form) for r in speeds]
@@ -148,7 +149,16 @@ def main() -> int:
           f"the cone, N sin(gamma) with tan(gamma) = lambda = {lam:g}: about 17 degrees, where a real tread has 2-3 degrees. Y/Q "
           "per wheel is therefore about 0.25-0.35 on a straight already and is not a Nadal quantity with this contact; the sum "
           "Y_L + Y_R per axle (the normal-force components cancel but for the load difference) and the car body acceleration "
-          "are. Y/Q needs the profile contact the lead is writing (same track frame).\n",
+          "are. Y/Q needs the profile contact (next item, same track frame).\n",
+          f"- The same curve ({V_SWEEP * 3.6:.0f} km/h, R = {RADIUS:g} m, {CANT * 1e3:g} mm) with the profile contact (S1002 / 60E1, "
+          f"{sc.wheel_rail.creep}, the lead's per-wheel kernel on the same track frame; not an anchor, the comparison of the two "
+          "contacts): a_q " + f"{profiles.carbody_lateral_acceleration:+.4f} m/s^2 (closed form {profiles.lateral_acceleration_closed_form:+.4f}).\n\n"
+          "  Each cell: conicity / profiles.\n\n  | wheelset | shift [mm] | attack [mrad] | Y/Q outer | Y/Q inner | sum Y [kN] |\n  |---|---|---|---|---|---|\n"
+          + "".join(f"  | {n} | {base.y[k] * 1e3:+.3f} / {profiles.y[k] * 1e3:+.3f} | {base.attack[k] * 1e3:+.3f} / {profiles.attack[k] * 1e3:+.3f} | "
+                    f"{base.Y[k, 1] / base.Q[k, 1]:+.3f} / {profiles.Y[k, 1] / profiles.Q[k, 1]:+.3f} | "
+                    f"{base.Y[k, 0] / base.Q[k, 0]:+.3f} / {profiles.Y[k, 0] / profiles.Q[k, 0]:+.3f} | "
+                    f"{base.Y[k].sum() * 1e-3:+.2f} / {profiles.Y[k].sum() * 1e-3:+.2f} |\n" for k, n in enumerate(base.wheelsets))
+          + "\n",
           "- Linear creep does not saturate: in tight curves (R below about 1000 m, where real wheelsets flange) the creep "
           "forces and angles of attack are overestimated; the radii here stay at 2000 m and above.\n",
           "## 6. Published reference cases\n",
