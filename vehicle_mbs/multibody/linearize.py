@@ -5,7 +5,11 @@
   velocities), and the result becomes the initial state.
 - `linearize(model)`: mbs.ComputeLinearizedSystem at that state and speed, projected into the
   nullspace of the constraints (joints, locks, the trolley): M, K, D [SI] on r independent
-  combinations of the coordinates, with the nullspace basis N (q = N^T q_r).
+  combinations of the coordinates, with the nullspace basis N (q = N^T q_r). ComputeLinearizedSystem
+  linearises the ODE2 forces only; the stiffness of the loaded joints (their reaction turning with
+  the bodies: a motor's weight on its frame) is added by `constraint_stiffness`. Without it the
+  full-physics hunting decay rate was 0.0067 1/s short of the time domain's
+  (validation/multibody_time_domain.md).
 - `split(model, M, K, D, N)`: for a left-right symmetric vehicle on straight track the motions
   split exactly into antisymmetric ones (lateral, roll, yaw: the paper's lateral model) and
   symmetric ones (longitudinal, vertical, pitch). The mirror y -> -y flips the y, roll and yaw
@@ -34,11 +38,58 @@ def settings(relative_epsilon: float = RELATIVE_EPSILON) -> exu.SimulationSettin
     return s
 
 
+#: coordinate step [m or rad] of the differences in `constraint_stiffness`
+CONSTRAINT_STEP = 1e-7
+
+
 def linearize(model, relative_epsilon: float = RELATIVE_EPSILON):
     """(M, K, D, N): the linearised system on the constraint nullspace (r x r each) and N (r x n)."""
-    M, K, D, _, N = model.mbs.ComputeLinearizedSystem(settings(relative_epsilon), projectIntoConstraintNullspace=True,
+    M, K, D, _, N = model.mbs.ComputeLinearizedSystem(settings(relative_epsilon), projectIntoConstraintNullspace=False,
                                                       returnConstraintNullspace=True, autoAssemble=False)
-    return np.asarray(M), np.asarray(K), np.asarray(D), np.asarray(N)
+    M, K, D, N = (np.asarray(X) for X in (M, K, D, N))
+    K = K + constraint_stiffness(model)
+    return N @ M @ N.T, N @ K @ N.T, N @ D @ N.T, N
+
+
+def constraint_stiffness(model) -> np.ndarray:
+    """-d(C_q^T lambda)/dq (n x n) [SI] at the equilibrium's constraint reactions lambda: the stiffness of
+    the joints between bodies (ObjectJointGeneric), whose reactions turn with the bodies they join,
+    which ComputeLinearizedSystem leaves out. Forward differences of the constraint Jacobian over the
+    jointed bodies' coordinates (the other constraints are linear in the coordinates); zero without
+    loaded joints (no gravity)."""
+    n = len(model.labels)
+    K = np.zeros((n, n))
+    lam = model.state.get("reactions")
+    joined = [name for b in model.description.bodies if b.locked and b.joint_to != "track" for name in (b.name, b.joint_to)]
+    if lam is None or not joined or not np.any(lam):
+        return K
+    mbs = model.mbs
+    q0 = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Initial))
+    solver = exu.MainSolverStatic()
+    s = settings()
+
+    def reactions(q):  # C_q^T lambda at q [N, N*m]
+        mbs.systemData.SetODE2Coordinates(q.tolist())
+        solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=0.0, scalarFactor_ODE2_t=0.0, scalarFactor_ODE1=0.0)  # clears the Jacobian
+        solver.ComputeJacobianAE(mbs, 1.0, 0.0, 0.0, False)
+        return np.asarray(solver.GetSystemJacobian())[:n, n:] @ lam
+
+    clock = model.state["clock"]
+    clock["static"] = True
+    solver.InitializeSolver(mbs, s)
+    try:
+        base = reactions(q0)
+        for name in dict.fromkeys(joined):
+            first = mbs.GetNodeODE2Index(model.nodes[name])
+            for i in range(first, first + 6):
+                e = np.zeros(n)
+                e[i] = CONSTRAINT_STEP
+                K[:, i] = -(reactions(q0 + e) - base) / CONSTRAINT_STEP
+    finally:
+        solver.FinalizeSolver(mbs, s)
+        clock["static"] = False
+        mbs.systemData.SetODE2Coordinates(q0.tolist())
+    return K
 
 
 def mirror(model) -> np.ndarray:
@@ -187,6 +238,7 @@ def equilibrium(model, relative_epsilon: float = RELATIVE_EPSILON) -> dict:
         raise RuntimeError("the static equilibrium solve did not converge")
     q = np.asarray(model.mbs.systemData.GetODE2Coordinates())
     model.mbs.systemData.SetODE2Coordinates(q.tolist(), configuration=exu.ConfigurationType.Initial)
+    model.state["reactions"] = np.asarray(model.mbs.systemData.GetAECoordinates())  # constraint reactions lambda [N, N*m]
     info["max_static_displacement"] = float(np.abs(q).max()) if q.size else 0.0
     model.state["equilibrium"] = q
     return info
