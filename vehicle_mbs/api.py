@@ -34,6 +34,9 @@ def with_changes(scenario: Scenario, **sections) -> Scenario:
 
     merged = {name: dataclasses.asdict(getattr(scenario, name)) for name in SCHEMA}
     merged["vehicle"] = {"preset": scenario.vehicle.name, **scenario.vehicle_overrides}
+    if scenario.vehicle_file:  # the file's yaw dampers keep their values unless the scenario gives them
+        merged["vehicle"]["file"] = scenario.vehicle_file
+        merged["yaw_damper"] = {k: v for k, v in merged["yaw_damper"].items() if k in scenario.yaw_damper_keys}
     for name, values in sections.items():
         if name not in merged or not isinstance(values, dict):
             raise ScenarioError(f"{name}={values!r} is not allowed; allowed: a dict of values for one of {', '.join(merged)}",

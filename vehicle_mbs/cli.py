@@ -41,6 +41,29 @@ COMMANDS = {
 }
 
 
+#: commands that build the 3-D model from a vehicle description and so take [vehicle] file:
+#: command -> (condition on the scenario, the condition in words); the others use the eigen or the
+#: lateral model, written for the paper's vehicle and built from a parameter preset
+VEHICLE_FILE_COMMANDS = {
+    "run": (lambda sc: sc.run.model == "multibody", " (with run.model = 'multibody')"),
+    "crosscheck": (lambda sc: True, ""),
+    "vehicle": (lambda sc: True, " (export)"),
+}
+
+
+def check_vehicle_file(command: str, scenario) -> None:
+    """ScenarioError if the scenario names a vehicle file and `command` cannot use one."""
+    if not scenario.vehicle_file:
+        return
+    accepts, _ = VEHICLE_FILE_COMMANDS.get(command, (lambda sc: False, ""))
+    if not accepts(scenario):
+        from .errors import ScenarioError
+
+        allowed = ", ".join(f"{name}{words}" for name, (_, words) in VEHICLE_FILE_COMMANDS.items())
+        raise ScenarioError(f"{scenario.vehicle_file!r} is not allowed with `{command}`, which uses a model of the paper's vehicle built from "
+                            f"a parameter preset (vehicle.preset); a vehicle file works with: {allowed}", scenario.source, "vehicle.file")
+
+
 def _jsonable(obj):
     if isinstance(obj, float) and not math.isfinite(obj):
         return str(obj)
@@ -104,6 +127,7 @@ def _main(argv) -> int:
         os.environ["TQDM_DISABLE"] = "1"  # every tqdm bar of the command (tqdm >= 4.66 reads TQDM_* defaults)
     try:
         scenario = load_scenario(args.scenario, args.set, command_line=True)
+        check_vehicle_file(args.command, scenario)
         if hasattr(module, "check"):
             module.check(args, scenario)
         result = module.run(args, scenario)

@@ -67,9 +67,9 @@ def trace_attributes(scenario) -> dict:
 
 def linear_hunting_frequency(scenario) -> float | None:
     """Hunting frequency [Hz] of the eigen model at the run's operating point (the EN 14363
-    band-pass centre), or None if the run is not on the eigen model's contact (profile contact:
-    the assessment then takes the spectrum peak)."""
-    if scenario.wheel_rail.contact != "conicity":
+    band-pass centre), or None if the run is not on the eigen model's vehicle or contact (a vehicle
+    file, profile contact: the assessment then takes the spectrum peak)."""
+    if scenario.wheel_rail.contact != "conicity" or scenario.description is not None:
         return None
     from .linear.assembly import LinearModel
     from .linear.modes import compute_modes
@@ -81,8 +81,18 @@ def linear_hunting_frequency(scenario) -> float | None:
 
 def summarise_run(trace, scenario, status: str) -> dict:
     """analysis.summary.summarise with the scenario's speed, bogie mass and linear hunting frequency."""
-    p = scenario.vehicle.params
-    return summarise(trace, scenario.run.speed, p.m_f + 2 * (p.m_w + p.m_m), status, linear_hunting_frequency(scenario))
+    return summarise(trace, scenario.run.speed, bogie_mass(scenario), status, linear_hunting_frequency(scenario))
+
+
+def bogie_mass(scenario) -> float:
+    """Mass [kg] of one bogie (frame, wheelsets, motors): from the parameter set, or for a vehicle file
+    the mass of all bodies but the reference body (the car body) shared by the frames (role 'frame')."""
+    d = scenario.description
+    if d is None:
+        p = scenario.vehicle.params
+        return p.m_f + 2 * (p.m_w + p.m_m)
+    frames = sum(1 for b in d.bodies if b.role == "frame")
+    return sum(b.mass for b in d.bodies if b.name != d.reference_body) / max(1, frames)
 
 
 #: rows written to the trace per block by a 3-D run

@@ -3,8 +3,8 @@
 In files, numbers are SI; strings with units ("5 kN/mm", "350 km/h") are converted with pint. On the
 command line (`--set`) each value is typed by the schema: a string key stays a string ('60e1'), and a
 dimensioned key needs a unit (`run.speed=300` is an error, `run.speed="300 km/h"` is not). Files are
-read as UTF-8; relative paths inside a scenario (track.file, profile files) are relative to the
-scenario file's folder. Every key is checked against `SCHEMA` before any computation; a mistake
+read as UTF-8; relative paths inside a scenario (track.file, profile files, vehicle.file) are relative
+to the scenario file's folder. Every key is checked against `SCHEMA` before any computation; a mistake
 raises ScenarioError naming the file, the key, the value and what is allowed. The choices come from
 the registries the models dispatch on (integrators, creep laws, spectra).
 """
@@ -37,6 +37,9 @@ IRREGULARITIES = ("none", *SPECTRA, "file", "sinusoid")
 #: time-domain models of run.model (vehicle_mbs.runner dispatches on them)
 RUN_MODELS = ("lateral", "multibody")
 HUNTING_METHODS = ("wheelset-participation", "least-damped")
+#: [vehicle] keys that still apply with `file` (a vehicle description): the parameter set named by
+#: `preset` gives what the description format does not hold (contact stiffness, gravity, floor height)
+FILE_PARAMETERS = ("k_r", "g", "h_floor")
 
 
 @dataclass(frozen=True)
@@ -157,6 +160,11 @@ class Scenario:
     source: str
     text: str
     vehicle_overrides: dict
+    #: [vehicle] file: the vehicle description's path ("" for a preset) and the description read from it
+    vehicle_file: str = ""
+    description: object = None
+    #: the [yaw_damper] keys the scenario gives (with a vehicle file only these replace the file's values)
+    yaw_damper_keys: tuple = ()
 
     def with_changes(self, **sections) -> "Scenario":
         """A copy with section values changed, checked like a scenario file (vehicle_mbs.api.with_changes):
@@ -170,6 +178,8 @@ class Scenario:
         import dataclasses
 
         out = {"title": self.title, "vehicle": {"preset": self.vehicle.name, **self.vehicle.params.as_dict()}}
+        if self.vehicle_file:
+            out["vehicle"]["file"] = self.vehicle_file
         for name in SCHEMA:
             out[name] = dataclasses.asdict(getattr(self, name))
         return out
@@ -335,10 +345,16 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
         sections[name] = SECTION_TYPES[name](**values)
     vehicle = dict(data.get("vehicle", {}))
     preset = vehicle.pop("preset", "type2")
+    vehicle_file = vehicle.pop("file", None)
     vehicle_sources = {key: "--set" for (sec, key) in from_set if sec == "vehicle"}
     if not isinstance(preset, str):
         raise ScenarioError(f"{preset!r} is not allowed; allowed: a preset name ({', '.join(preset_names())})", source, "vehicle.preset")
     params = load_preset(preset, vehicle, source=source, override_sources=vehicle_sources, require_units=command_line)
+    folder = Path(source).resolve().parent if Path(source).is_file() else None
+    description = None
+    if vehicle_file is not None:
+        vehicle_file, description = _vehicle_file(vehicle_file, vehicle, data.get("yaw_damper", {}), sections["yaw_damper"],
+                                                  vehicle_sources, source, folder)
     if sections["stability"].speed_min >= sections["stability"].speed_max:
         raise ScenarioError("speed_min must be below speed_max", source, "stability.speed_min")
     run = sections["run"]
@@ -351,7 +367,6 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
                             "(profile contact on the 3-D model is not built yet)", source, "wheel_rail.contact")
     if track.f_min >= track.f_max:
         raise ScenarioError(f"{track.f_min:g} Hz is not allowed; allowed: below track.f_max ({track.f_max:g} Hz)", source, "track.f_min")
-    folder = Path(source).resolve().parent if Path(source).is_file() else None
     sections = _check_files(sections, source, from_set, folder)
     return Scenario(
         title=str(data.get("title", "")),
@@ -359,5 +374,39 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
         source=source,
         text=text,
         vehicle_overrides=vehicle,
+        vehicle_file=vehicle_file or "",
+        description=description,
+        yaw_damper_keys=tuple(data.get("yaw_damper", {})),
         **sections,
     )
+
+
+def _vehicle_file(value, parameters: dict, yaw_damper_given: dict, yaw_damper, vehicle_sources: dict, source: str, folder):
+    """(path, description) of [vehicle] file = `value`: read and validated (vehicle_mbs.vehicle.toml_io),
+    with the scenario's [yaw_damper] keys that are given applied to every yaw_damper element.
+
+    Parameter keys other than FILE_PARAMETERS are refused: the file holds the vehicle's values."""
+    import dataclasses
+
+    from .vehicle.toml_io import read
+
+    where = vehicle_sources.get("file", source)
+    if not isinstance(value, str) or not value.strip():
+        raise ScenarioError(f"{value!r} is not allowed; allowed: the path of a vehicle description file (TOML, format 1)", where, "vehicle.file")
+    for key, given in parameters.items():
+        if key not in FILE_PARAMETERS:
+            raise ScenarioError(f"{given!r} is not allowed with vehicle.file (the vehicle file holds the vehicle's values: edit it there); "
+                                f"allowed with a file: preset, {', '.join(FILE_PARAMETERS)}", vehicle_sources.get(key, source), f"vehicle.{key}")
+    path = value if where == "--set" else _rebase(value, folder)
+    if Path(path).is_dir():
+        raise ScenarioError(f"{value!r} is a folder; allowed: a vehicle description file (TOML, format 1)", where, "vehicle.file")
+    description = read(path)
+    if yaw_damper_given:
+        dampers = [e for e in description.elements if e.kind == "yaw_damper"]
+        if not dampers:
+            raise ScenarioError(f"{', '.join(yaw_damper_given)} given, but the vehicle file {value!r} has no yaw_damper element; "
+                                "allowed: no [yaw_damper] keys with this file", source, f"yaw_damper.{next(iter(yaw_damper_given))}")
+        values = {key: getattr(yaw_damper, key) for key in yaw_damper_given}
+        elements = tuple(dataclasses.replace(e, params={**e.params, **values}) if e.kind == "yaw_damper" else e for e in description.elements)
+        description = dataclasses.replace(description, elements=elements)
+    return str(Path(path).resolve()), description

@@ -4,6 +4,11 @@
 eigenvalues must equal the eigen model's (exit 1 if worse than --tolerance or hunting MAC < 0.999).
 --physics full: hunting eigenvalue and linear critical speed with each effect the paper leaves out
 switched on alone, then all (vehicle_mbs.multibody.crosscheck.TERMS).
+
+With a vehicle file ([vehicle] file) the 3-D model is built from the file and the eigen model from
+the parameter set (vehicle.preset): --physics paper then tells whether the file is the preset's
+vehicle (an edited file fails, with the size of the difference); the file must keep the preset's
+body and yaw damper names and be left-right symmetric (checked before any computation).
 """
 
 from __future__ import annotations
@@ -23,6 +28,9 @@ def add_arguments(parser) -> None:
 def check(args, scenario):
     if not 0.0 < args.tolerance < math.inf:
         raise ScenarioError(f"{args.tolerance!r} is not allowed; allowed: a relative difference > 0", key="--tolerance")
+    from ..multibody.crosscheck import check_comparable
+
+    check_comparable(scenario)
 
 
 def run(args, scenario) -> dict:

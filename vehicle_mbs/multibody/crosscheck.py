@@ -33,10 +33,38 @@ MIN_HUNTING_MAC = 0.999
 
 
 def description_of(scenario):
-    """The scenario's vehicle description, with the scenario's yaw damper values."""
+    """The scenario's vehicle description: its vehicle file ([vehicle] file, the scenario's given
+    [yaw_damper] keys applied when it was read), or the preset's with the scenario's yaw damper values."""
+    if scenario.description is not None:
+        return scenario.description
     yd = scenario.yaw_damper
     options = {k: getattr(yd, k) for k in ("blow_off_force", "blow_off_ratio", "stroke_limit", "stop_stiffness")}
     return from_parameter_set(scenario.vehicle, {"model": yd.model, "k_series": yd.k_series, "c": yd.c, "b": yd.b, **options})
+
+
+def check_comparable(scenario) -> None:
+    """For a scenario with a vehicle file: ScenarioError (key vehicle.file) unless its modes can be
+    compared with the eigen model of the parameter set (vehicle.preset): the file must hold every
+    body and yaw damper of the eigen model under the names `vehicle export` writes, and be
+    left-right symmetric (the lateral block is its antisymmetric part)."""
+    from ..errors import ScenarioError
+    from ..layout import build_layout
+    from .linearize import _mirror_partners
+
+    d = scenario.description
+    if d is None:
+        return
+    names = {b.name for b in d.bodies} | {e.name for e in d.elements if e.kind == "yaw_damper"}
+    owners = dict.fromkeys(label.split(".")[0] for label in build_layout(scenario.vehicle.params, scenario.yaw_damper.model).dofs)
+    missing = [o for o in owners if o not in names]
+    if missing:
+        raise ScenarioError(f"{scenario.vehicle_file!r} lacks {', '.join(missing)}; allowed: a file with the bodies and yaw dampers of "
+                            f"the eigen model of preset {scenario.vehicle.name} (the names `vehicle export` writes), whose modes the "
+                            "cross-check maps onto that model's coordinates", scenario.source, "vehicle.file")
+    try:
+        _mirror_partners(d)
+    except ValueError as e:
+        raise ScenarioError(f"{scenario.vehicle_file!r}: {e}", scenario.source, "vehicle.file") from None
 
 
 def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0):

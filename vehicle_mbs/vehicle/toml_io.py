@@ -127,7 +127,8 @@ def dumps(d: VehicleDescription) -> str:
         else:
             out += [f"point_a = [{', '.join(_u(v, 'm') for v in e.point_a)}]", f"point_b = [{', '.join(_u(v, 'm') for v in e.point_b)}]"]
         required, optional = ELEMENT_KINDS[e.kind]
-        for name, value in e.params.items():
+        for name in [n for n in (*required, *optional) if n in e.params]:  # the kind's order, whatever built the element
+            value = e.params[name]
             unit = required[name] if name in required else optional[name][0]
             if name == "model":
                 out.append(f"model = {_q(value)}")
