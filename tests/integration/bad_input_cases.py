@@ -65,7 +65,21 @@ SCENARIO_FILES = {
     "rail_garbage.toml": b'format = 1\n[wheel_rail]\nrail_profile = "garbage.txt"\n',
     "rail_dir.toml": b'format = 1\n[wheel_rail]\nrail_profile = "adir"\n',
     "rail_number.toml": b"format = 1\n[wheel_rail]\nrail_profile = 60\n",
+    # vehicle description files ([vehicle] file, relative to the scenario's folder) on the 3-D model
+    "vfile_missing.toml": b'format = 1\n[vehicle]\nfile = "nowhere_vehicle.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_malformed.toml": b'format = 1\n[vehicle]\nfile = "vehicle_malformed.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_format.toml": b'format = 1\n[vehicle]\nfile = "vehicle_format2.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_kind.toml": b'format = 1\n[vehicle]\nfile = "vehicle_kind.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_parameter.toml": b'format = 1\n[vehicle]\nfile = "vehicle_parameter.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_unit.toml": b'format = 1\n[vehicle]\nfile = "vehicle_unit.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_dir.toml": b'format = 1\n[vehicle]\nfile = "adir"\n[run]\nmodel = "multibody"\n',
+    "vfile_key.toml": b'format = 1\n[vehicle]\nfile = "vehicle_ok.toml"\nm_c = "30 t"\n[run]\nmodel = "multibody"\n',
+    "vfile_ok.toml": b'format = 1\n[vehicle]\nfile = "vehicle_ok.toml"\n',
 }
+
+_VEHICLE_BODY = b'format = 1\n[[body]]\nname = "box"\nmass = "1000 kg"\ninertia = ["1 kg*m^2", "1 kg*m^2", "1 kg*m^2"]\ncg = ["0 m", "0 m", "1 m"]\n'
+_VEHICLE_ELEMENT = b'[[element]]\nname = "spring"\nbodies = ["box", "track"]\npoint = ["0 m", "0 m", "1 m"]\naxis = [0, 0, 1]\n'
+
 
 #: Other files made by make_bad_files (referenced by the scenarios above or by --set).
 DATA_FILES = {
@@ -79,6 +93,12 @@ DATA_FILES = {
     "latin1.txt": "# profil \xe9\n0 0\n1 1\n2 2\n3 3\n".encode("latin-1"),
     "garbage.txt": b"this is not\na profile\n",
     "afile": b"a regular file\n",
+    "vehicle_malformed.toml": b"format = 1\n[[body]\n",
+    "vehicle_format2.toml": b"format = 2\n",
+    "vehicle_kind.toml": _VEHICLE_BODY + _VEHICLE_ELEMENT + b'kind = "magic"\n',
+    "vehicle_parameter.toml": _VEHICLE_BODY + _VEHICLE_ELEMENT + b'kind = "spring_damper"\nstiffness = "1 kN/mm"\ncolour = "red"\n',
+    "vehicle_unit.toml": _VEHICLE_BODY + _VEHICLE_ELEMENT + b'kind = "spring_damper"\nstiffness = "5 kg"\n',
+    "vehicle_ok.toml": _VEHICLE_BODY,
 }
 
 
@@ -145,6 +165,17 @@ def _scenario_cases():
         ("info", "rail_number.toml", "wheel_rail.rail_profile"),
         ("run", "wheel_binary.toml", "binary.txt"),
         ("info", "nowhere.toml", "nowhere.toml"),
+        ("run", "vfile_missing.toml", "nowhere_vehicle.toml"),
+        ("run", "vfile_malformed.toml", "malformed TOML"),
+        ("crosscheck", "vfile_format.toml", "format"),
+        ("run", "vfile_kind.toml", "magic"),
+        ("run", "vfile_parameter.toml", "element.spring.colour"),
+        ("vehicle", "vfile_unit.toml", "element.spring.stiffness"),
+        ("run", "vfile_dir.toml", "adir"),
+        ("run", "vfile_key.toml", "vehicle.m_c"),
+        ("modes", "vfile_ok.toml", "vehicle.file"),
+        ("run", "vfile_ok.toml", "vehicle.file"),
+        ("crosscheck", "vfile_ok.toml", "vehicle.file"),
         ("modes", "adir", "adir"),
     ]
     out = []
@@ -200,6 +231,8 @@ _SET_CASES = [
     ("run", "run.duration=1e9 s", "run.duration"),
     ("info", "wheel_rail.friction=0", "wheel_rail.friction"),
     ("conicity", "wheel_rail.gauge=1435", "wheel_rail.gauge"),
+    ("crosscheck", "vehicle.file=no/such_vehicle.toml", "no/such_vehicle.toml"),
+    ("critical-speed", "vehicle.file=", "vehicle.file"),
 ]
 
 
