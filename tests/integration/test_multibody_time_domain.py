@@ -2,12 +2,14 @@
 wheel loads, and the four components of the track input (references: the 3-D model's own
 linearisation; the weight of the vehicle; mirror symmetry of a symmetric vehicle)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from vehicle_mbs.multibody.builder import FULL
-from vehicle_mbs.multibody.crosscheck import hunting_3d
-from vehicle_mbs.multibody.simulate import simulate, track_table
+from vehicle_mbs.multibody.builder import FULL, STROKE_MASS, Physics
+from vehicle_mbs.multibody.crosscheck import build_scenario, description_of, hunting_3d
+from vehicle_mbs.multibody.simulate import constraint_wheel_loads, simulate, track_table
 from vehicle_mbs.analysis.multibody_growth import growth_rate, kicked_model
 from vehicle_mbs.scenario import load_scenario
 from vehicle_mbs.track.irregularity import TrackIrregularity
@@ -55,9 +57,9 @@ def test_wheel_loads_at_rest_carry_the_weight(sc):
 
 
 def _track(model, **profiles):
-    x = np.linspace(-50.0, 400.0, 9001)
+    x = np.linspace(-50.0, 800.0, 17001)
     irr = TrackIrregularity(x, {k: v(x) for k, v in profiles.items()}, description="test")
-    table, s0, ds = track_table(irr, model.speed, -40.0, 400.0)
+    table, s0, ds = track_table(irr, model.speed, -40.0, 800.0)
     lead = max(model.description.wheelsets, key=lambda w: model.description.body(w.body).cg[0])
     model.contact.set_track(table, s0, ds, model.description.body(lead.body).cg[0])
 
@@ -114,3 +116,94 @@ def test_multibody_with_profile_contact_is_refused_before_any_work():
 
     with pytest.raises(ScenarioError, match="wheel_rail.contact"):
         load_scenario("scenarios/paper_350kmh.toml", ["run.model=multibody", "wheel_rail.contact=profiles"])
+
+
+def test_rigid_contact_wheel_loads_come_from_the_constraint_reactions(sc):
+    """normal = 'rigid': Q from the bounce and roll locks' reactions (simulate.constraint_wheel_loads); at
+    rest the loads carry the weight (0.1 %), left = right, and equal the elastic contact's (0.5 %)."""
+    p = sc.vehicle.params
+    weight = (p.m_c + 2 * p.m_f + 4 * (p.m_m + p.m_w)) * p.g
+    rigid = simulate(build_scenario(sc, Physics(True, "rigid", True), SPEED, stroke_mass=STROKE_MASS), 0.1, 2e-3, 100.0)
+    elastic = simulate(kicked_model(sc, FULL, SPEED), 0.1, 2e-3, 100.0)
+    Q = rigid.wheel_load[-1]
+    assert abs(Q.sum() - weight) / weight < 1e-3
+    assert np.allclose(Q[:, 0], Q[:, 1], rtol=1e-6)
+    assert np.allclose(Q, elastic.wheel_load[-1], rtol=5e-3)
+
+
+def test_rigid_contact_wheel_loads_follow_an_off_centre_car_body(sc):
+    """Statics: with the car body's centre of gravity 50 mm to the left, sum over the wheelsets of
+    (Q_L - Q_R) l0 = m_c g y_c (moments about the track centre line at rail level), with the left wheels loaded."""
+    d = description_of(sc)
+    bodies = tuple(dataclasses.replace(b, cg=(b.cg[0], 0.05, b.cg[2])) if b.name == "carbody" else b for b in d.bodies)
+    model = build_scenario(sc, Physics(True, "rigid", False), SPEED, description=dataclasses.replace(d, bodies=bodies))
+    Q = constraint_wheel_loads(model)
+    p = sc.vehicle.params
+    assert np.all(Q[:, 0] > Q[:, 1])
+    moment = sum((q[0] - q[1]) * w.l0 for q, w in zip(Q, model.description.wheelsets))
+    assert abs(moment - p.m_c * p.g * 0.05) / (p.m_c * p.g * 0.05) < 1e-6
+
+
+def _settled(rec, label, period):
+    """Mean of `label` over the last `period` [s] of the run."""
+    return rec.series(label)[rec.time > rec.time[-1] - period].mean()
+
+
+def test_vertical_level_lifts_the_car_body_with_unit_static_and_small_high_frequency_transmissibility(sc):
+    """Elastic contact. A 10 mm rise of the level (faded in over the first second): the wheelsets follow
+    it (2 %) and the car body settles on it (mean over one bounce period, 15 %): transmissibility 1 at
+    0 Hz. A 2 mm sine at 5 Hz, far above the car body bounce (0.64 Hz): the wheelsets follow (10 %),
+    the car body moves by less than a tenth of it (a one-mass isolator at f/f_n = 7.8 gives 0.03)."""
+    model = kicked_model(sc, FULL, SPEED)
+    _track(model, vertical=lambda x: 10e-3 * np.ones_like(x))
+    rec = simulate(model, 4.0, 2e-3, 100.0, clearance=np.inf)
+    assert rec.status == "complete"
+    assert abs(rec.series("wheelset1.z")[-1] - 10e-3) < 0.2e-3
+    assert abs(_settled(rec, "carbody.z", 1 / 0.64) - 10e-3) < 1.5e-3
+    model = kicked_model(sc, FULL, SPEED)
+    _track(model, vertical=lambda x: 2e-3 * np.sin(2 * np.pi * x / (SPEED / 5.0)))
+    rec = simulate(model, 2.5, 2e-3, 200.0, clearance=np.inf)
+    late = rec.time > 1.5
+    assert abs(np.ptp(rec.series("wheelset1.z")[late]) / 4e-3 - 1.0) < 0.1
+    assert np.ptp(rec.series("carbody.z")[late]) / 4e-3 < 0.1
+
+
+def test_cross_level_rolls_the_wheelsets_and_the_car_body(sc):
+    """Elastic contact, a 2 mm cross level (left rail up) faded in: the wheelsets roll with the track,
+    2 mm / (2 l0) (2 %); the car body rolls the same way, by the track's roll times 1 + the roll
+    flexibility of the suspension (the weight's component towards the low side leans it further)."""
+    model = kicked_model(sc, FULL, SPEED)
+    _track(model, cross_level=lambda x: 2e-3 * np.ones_like(x))
+    rec = simulate(model, 4.0, 2e-3, 100.0, clearance=np.inf)
+    assert rec.status == "complete"
+    l0 = model.description.wheelsets[0].l0
+    track_roll = 2e-3 / (2 * l0)
+    assert abs(rec.series("wheelset1.phi")[-1] / track_roll - 1.0) < 0.02
+    car = _settled(rec, "carbody.phi", 1.0) / track_roll
+    assert 1.0 < car < 2.0
+
+
+@pytest.fixture(scope="module")
+def widened(sc):
+    """A 4 s run (elastic contact) onto a gauge 4 mm wider, faded in over the first second."""
+    model = kicked_model(sc, FULL, SPEED)
+    _track(model, gauge=lambda x: 4e-3 * np.ones_like(x))
+    return simulate(model, 4.0, 2e-3, 100.0, clearance=np.inf)
+
+
+def test_gauge_widening_lowers_the_wheelsets_by_the_conicity_times_half_the_widening(sc, widened):
+    """Both rolling radii shrink by lambda * 2 mm: every wheelset sinks by 0.6 mm (2 %)."""
+    assert widened.status == "complete"
+    drop = -sc.wheel_rail.conicity * 2e-3
+    for k in (1, 2, 3, 4):
+        assert abs(widened.series(f"wheelset{k}.z")[-1] / drop - 1.0) < 0.02
+
+
+@pytest.mark.xfail(strict=True, reason="defect of the conicity contact (multibody/kernels.py): the wheelset's spin is fixed at "
+                   "V/r0, so the smaller rolling radii of a wider gauge leave a longitudinal creepage lambda dg / (2 r0) = 1.3e-3 "
+                   "on every wheel: 104 kN of braking on the vehicle, the car body pitched by 2.6 mrad and the frames moved by "
+                   "-5.4 / +4.1 mm vertically")
+def test_gauge_widening_leaves_no_net_longitudinal_creepage(widened):
+    """A free-rolling wheelset adapts its spin to its rolling radii: the mean of the two wheels'
+    longitudinal creepages stays zero (it is lambda dg / (2 r0) = 1.3e-3 with the spin held at V/r0)."""
+    assert np.abs(widened.creepage_longitudinal[-1].mean(axis=1)).max() < 1e-5

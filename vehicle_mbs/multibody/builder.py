@@ -135,7 +135,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         coordinate = MOTIONS.index(motion)
         marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nodes[body], coordinate=coordinate))
         extra = {"offsetUserFunction": trolley} if motion == "x" else {}
-        mbs.AddObject(eii.CoordinateConstraint(name=f"lock_{body}_{motion}", markerNumbers=[ground_coordinate, marker], **extra))
+        return mbs.AddObject(eii.CoordinateConstraint(name=f"lock_{body}_{motion}", markerNumbers=[ground_coordinate, marker], **extra))
 
     for b in d.bodies:
         locked = list(b.locked)
@@ -153,11 +153,10 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
             mbs.AddObject(eii.ObjectJointGeneric(name=f"joint_{b.name}", markerNumbers=[rigid_marker(b.joint_to, b.cg), rigid_marker(b.name, b.cg)],
                                                  constrainedAxes=axes))
     wheelset_bodies = [w.body for w in d.wheelsets]
+    normal_locks = {}  # wheelset -> {motion: the lock that is its rigid normal contact}
     if physics.normal == "rigid":
         for name in wheelset_bodies:
-            for motion in ("z", "roll"):
-                if motion in bodies[name].free:
-                    lock_to_track(name, motion)
+            normal_locks[name] = {motion: lock_to_track(name, motion) for motion in ("z", "roll") if motion in bodies[name].free}
 
     preload_elements = {}
     for e in d.elements:
@@ -212,7 +211,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         node = mbs.GetNode(n)
         if node["nodeType"] == "GenericODE2":
             labels[mbs.GetNodeODE2Index(n)] = node["name"]
-    state = {"clock": clock, "g": g, "k_r": k_r}
+    state = {"clock": clock, "g": g, "k_r": k_r, "normal_locks": normal_locks}
     if axial is not None:  # global ODE2 index of each coordinate of the axial user object
         state["axial_columns"] = np.array([mbs.GetNodeODE2Index(nodes[name]) + k for name in rigid for k in range(6)]
                                           + [mbs.GetNodeODE2Index(node) for node in internal_nodes])

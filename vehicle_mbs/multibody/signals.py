@@ -6,8 +6,8 @@ accelerations; SI units. The names follow the lateral model's trace where the qu
 - frame_acc [m/s^2] (bogie): lateral acceleration of each frame's centre of gravity;
 - wheelset_y_rel [m] (wheelset): lateral displacement relative to the track centre line;
 - wheel_load Q [N], wheel_lateral_force Y [N] (wheel: w1L, w1R, ...): vertical and lateral contact
-  force on each wheel (track frame, Y positive to the left; with rigid normal contact Q is not
-  recorded: the constraints carry it), creepage_longitudinal / _lateral [-] per wheel;
+  force on each wheel (track frame, Y positive to the left; with rigid normal contact Q includes the
+  constraints' share, simulate.constraint_wheel_loads), creepage_longitudinal / _lateral [-] per wheel;
 - axle_lateral_force [N] (wheelset): the sum of Y over the axle (the track shift force);
 - yaw_damper_stroke [m] (yawdamper): elongation, frame point minus car body point along the axis;
   yaw_damper_force [N]: the series spring force (tension positive; not for the pure-damping model);

@@ -4,14 +4,18 @@
   track distance s [m] (s = 0 at the leading wheelset's start position), faded in over the first
   V * FADE_IN metres by a raised-cosine ramp (as in the lateral model), read by every wheelset at
   its own distance (absolute coordinates: no delays to compute). Alignment with its slope (the
-  rails' heading), vertical level, cross level and gauge deviation; with rigid normal contact the
-  vertical components are not felt (the constraints hold the wheelsets on the design track).
+  rails' heading), vertical level, cross level and gauge deviation. Elastic normal contact feels all
+  four (tests/integration/test_multibody_track_input.py). Rigid normal contact holds every wheelset's
+  bounce and roll at the design track's: vertical level, cross level and the wheelset drop of a
+  gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static value); only
+  the lateral components (alignment, and gauge through the rolling radii) act.
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
   rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
   builder.STROKE_MASS so that initial accelerations are consistent.
 - Recording: a pre-step function copies all coordinates, rates and accelerations every `stride`
   steps, with the per-wheel outputs of the contact law at that state (wheel load Q, lateral force Y,
-  creepages, position relative to the track), which the divergence check reads too.
+  creepages, position relative to the track), which the divergence check reads too. With rigid
+  normal contact Q adds the share the constraints carry (`constraint_wheel_loads`).
 - Stop: a non-finite state or a wheelset further than `clearance` [m] from the track centre line
   ('diverged'); Ctrl-C or SIGTERM ('interrupted', the signal number kept).
 SI units (s, m, rad, N).
@@ -174,7 +178,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
         state["row"] = r + 1
         if contact is not None and n_ws:
             out = contact.evaluate(t, q[cols], QD[r][cols])
-            load[r], lateral[r], xi[r], eta[r], y_rel[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
+            load[r], lateral[r], xi[r], eta[r], y_rel[r] = out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"], out["eta"], out["y_rel"]
             if np.abs(y_rel[r]).max() > clearance:
                 state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {t:.3f} s")
         if progress is not None and k % 500 == 0:
@@ -209,6 +213,30 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     r = state["row"]
     return Record(T[:r], Q[:r], QD[:r], QDD[:r], list(model.labels), load[:r], lateral[:r], xi[:r], eta[:r], y_rel[:r], status,
                   message, wall, state.get("signal"))
+
+
+#: Sign of Exudyn's constraint reactions during time integration relative to SolveStatic's: its
+#: dynamic solvers store the Lagrange multipliers with the opposite sign (measured at rest on a
+#: wheelset's bounce lock: -130345 N in SolveDynamic, +130345 N after SolveStatic)
+DYNAMIC_REACTION_SIGN = -1.0
+
+
+def constraint_wheel_loads(model, sign: float = 1.0) -> np.ndarray:
+    """(wheelsets, 2) [N], L then R: the vertical wheel-rail force that the rigid normal contact's
+    constraints carry at the current state (zeros with elastic contact, whose law gives it all). The
+    bounce lock's force F [N] and the roll lock's moment M [N*m] on the wheelset are vertical forces at
+    its contact points y = +-l0: Q_L = F / 2 + M / (2 l0), Q_R = F / 2 - M / (2 l0). `sign`: 1 after
+    SolveStatic, DYNAMIC_REACTION_SIGN inside a time integration. With TrapezoidalIndex2 the
+    multipliers are those of the velocity-level constraints and drift (6 % after 0.05 s at rest):
+    generalized-alpha gives Q to 1e-9."""
+    out = np.zeros((len(model.description.wheelsets), 2))
+    locks = model.state.get("normal_locks", {})
+    for k, w in enumerate(model.description.wheelsets):
+        lock = locks.get(w.body, {})
+        F = model.mbs.GetObjectOutput(lock["z"], exu.OutputVariableType.Force) if "z" in lock else 0.0
+        M = model.mbs.GetObjectOutput(lock["roll"], exu.OutputVariableType.Force) if "roll" in lock else 0.0
+        out[k] = sign * (0.5 * F + 0.5 * M / w.l0), sign * (0.5 * F - 0.5 * M / w.l0)
+    return out
 
 
 def leading_wheelset(model):
