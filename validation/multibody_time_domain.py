@@ -66,12 +66,20 @@ def main() -> int:
     for kmh, l, f, w in kicked:
         L.append(f"| {kmh:.0f} | {l.real:.4f} {l.imag:+.4f}j | {f.real:.4f} {f.imag:+.4f}j | {abs(f - l) / abs(l):.1e} | "
                  f"{abs(f.imag - l.imag) / abs(l.imag):.1e} | {f.real - l.real:+.4f} ({abs(f.real - l.real) / abs(l.real):.1e}) | {w:.1f} |")
-    L += ["\nThe kicked runs decay faster than the linearisation by a nearly constant 0.007 1/s (1.7e-4 of abs(s)) at every speed; "
-          "it does not change with the kick (1 mm and 0.1 mm give the same fit to 1e-6 1/s) nor with the step (section 2), so "
-          "it is neither a nonlinearity nor the integrator's error. Its cause (candidates: the Maxwell strokes' regularising "
-          "mass of 1e-4 kg, the Newton tolerance of 1e-8) is not found yet. Near the critical speed, where the decay rate "
-          "itself tends to zero, it is a large fraction of it (5 % at 475 km/h); it shifts the critical speed by the 0.08 % of "
-          "section 3.\n"]
+    L += ["\nHow the two were brought together (the finding of issue 12's remnants, one change at a time at 450 km/h, step 1 ms): "
+          "before the fix the kicked runs decayed faster than the linearisation by a constant 0.0067 1/s at every speed "
+          "(1.7e-4 of abs(s); -0.64002 against -0.63337 1/s). Changing the Maxwell strokes' regularising mass from 1e-4 kg to "
+          "1e-6 or 1e-2 kg, the Newton tolerance from 1e-6 to 1e-8, the fit window's start from 0.5 s to 1 or 2 s, or "
+          "leaving out the kick's initial roll each left the fitted eigenvalue unchanged to 1e-5 1/s; the step study "
+          "(section 2) converges at second order to -0.64027 +39.51492j, not to the linearisation, so neither the integrator "
+          "(spectral radius 1, no numerical damping) nor the fit was the cause. Without gravity (the paper's physics, "
+          "310 km/h) the difference was +0.0002 1/s, with gravity on rigid contact -0.0029 1/s: the weight was involved. "
+          "The cause: `ComputeLinearizedSystem` linearises the ODE2 forces only and leaves out the stiffness of the loaded "
+          "joints, -d(C_q^T lambda)/dq, here the ObjectJointGeneric that holds each motor (750 kg) on its frame, whose "
+          "7.4 kN reaction turns with the frame. `multibody.linearize.constraint_stiffness` now adds it (forward differences "
+          "of the constraint Jacobian at the equilibrium's reactions, 64 ms); the hunting eigenvalue at 450 km/h moved from "
+          "-0.63337 +39.51104j to -0.64027 +39.51491j, the time domain's limit. The paper's physics (no gravity) is "
+          "unchanged.\n"]
     L += ["\n## 2. Step convergence at 450 km/h\n", "| step [ms] | fitted s [1/s] | error against the linear eigenvalue | wall time of 4 s [s] |",
           "|---|---|---|---|"]
     for h, f, err, w in steps:
@@ -79,7 +87,7 @@ def main() -> int:
     errs = [e for _, _, e, _ in steps]
     orders = [np.log2(errs[i] / errs[i + 1]) for i in range(len(errs) - 1) if errs[i + 1] > 0]
     L += [f"\nObserved order between successive steps: {', '.join(f'{o:.2f}' for o in orders)} (generalized-alpha is second "
-          "order; at the smallest steps the fit's own error, not the integrator's, sets the floor).\n",
+          "order: with the joint stiffness in the linearisation the error is the integrator's alone, down to the smallest step).\n",
           "## 3. Critical speed (goal 1 %)\n",
           f"Linear critical speed of the 3-D model (full physics): {v_lin * 3.6:.2f} km/h. Time domain (sign change of the fitted "
           f"growth rate, Brent, {len(evals)} runs): {v_td * 3.6:.2f} km/h; difference {abs(v_td - v_lin) / v_lin * 100:.3f} %.\n",

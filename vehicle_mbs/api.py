@@ -47,7 +47,8 @@ def with_changes(scenario: Scenario, **sections) -> Scenario:
     except ScenarioError as e:
         prefix = f"{e.source}: " if e.source else ""
         raise ScenarioError(str(e)[len(prefix):], CHANGES_SOURCE) from None
-    return dataclasses.replace(checked, title=scenario.title, source=scenario.source, text=scenario.text)
+    given = tuple(dict.fromkeys(scenario.yaw_damper_keys + tuple(sections.get("yaw_damper", {}))))  # the keys the scenario gives
+    return dataclasses.replace(checked, title=scenario.title, source=scenario.source, text=scenario.text, yaw_damper_keys=given)
 
 
 def simulate(scenario: Scenario, duration: float | str | None = None, progress: bool = False):
