@@ -7,9 +7,10 @@ import dataclasses
 import numpy as np
 import pytest
 
+from vehicle_mbs.multibody import track
 from vehicle_mbs.multibody.builder import FULL, STROKE_MASS, Physics
 from vehicle_mbs.multibody.crosscheck import build_scenario, description_of, hunting_3d
-from vehicle_mbs.multibody.simulate import constraint_wheel_loads, simulate, track_table
+from vehicle_mbs.multibody.simulate import constraint_wheel_loads, simulate
 from vehicle_mbs.analysis.multibody_growth import growth_rate, kicked_model
 from vehicle_mbs.scenario import load_scenario
 from vehicle_mbs.track.irregularity import TrackIrregularity
@@ -59,9 +60,8 @@ def test_wheel_loads_at_rest_carry_the_weight(sc):
 def _track(model, **profiles):
     x = np.linspace(-50.0, 800.0, 17001)
     irr = TrackIrregularity(x, {k: v(x) for k, v in profiles.items()}, description="test")
-    table, s0, ds = track_table(irr, model.speed, -40.0, 800.0)
     lead = max(model.description.wheelsets, key=lambda w: model.description.body(w.body).cg[0])
-    model.contact.set_track(table, s0, ds, model.description.body(lead.body).cg[0])
+    model.contact.set_track(track.straight(irr, model.speed, -40.0, 800.0, model.description.body(lead.body).cg[0]))
 
 
 def test_the_track_input_reaches_every_wheel(sc):
@@ -111,11 +111,24 @@ def test_run_command_integrates_the_3d_model(tmp_path):
     assert ds.wheel_load.attrs["units"] == "N" and "carbody_acc_front" in ds
 
 
-def test_multibody_with_profile_contact_is_refused_before_any_work():
-    from vehicle_mbs.errors import ScenarioError
+def test_run_command_integrates_the_3d_model_on_profiles(tmp_path):
+    """`run` with run.model = multibody and wheel_rail.contact = profiles: per-wheel profile contact
+    (Shen-Hedrick-Elkins), the wheel loads carry the weight at the start and stay positive on track."""
+    import xarray as xr
 
-    with pytest.raises(ScenarioError, match="wheel_rail.contact"):
-        load_scenario("scenarios/paper_350kmh.toml", ["run.model=multibody", "wheel_rail.contact=profiles"])
+    from vehicle_mbs.cli import main
+
+    out = tmp_path / "p3d.h5"
+    status = main(["run", "--set", "run.model=multibody", "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.creep=shen-hedrick-elkins",
+                   "--set", 'run.duration="1 s"', "--set", 'run.speed="300 km/h"', "--set", "track.irregularity=tbt3352", "-o", str(out),
+                   "--no-progress"])
+    assert status == 0
+    ds = xr.load_dataset(out, engine="h5netcdf")
+    assert ds.attrs["status"] == "complete"
+    p = load_scenario("scenarios/paper_350kmh.toml").vehicle.params
+    weight = (p.m_c + 2 * p.m_f + 4 * (p.m_m + p.m_w)) * p.g
+    assert abs(float(ds.wheel_load.isel(time=0).sum()) - weight) / weight < 1e-6
+    assert float(ds.wheel_load.min()) > 0.0
 
 
 def test_rigid_contact_wheel_loads_come_from_the_constraint_reactions(sc):

@@ -1,16 +1,15 @@
 """Time integration of the 3-D vehicle: track input, solver settings, recording, stop conditions.
 
-- Track input: the scenario's irregularity (vehicle_mbs.track) sampled every TRACK_STEP along the
-  track distance s [m] (s = 0 at the leading wheelset's start position), faded in over the first
-  V * FADE_IN metres by a raised-cosine ramp (as in the lateral model), read by every wheelset at
-  its own distance (absolute coordinates: no delays to compute). Alignment with its slope (the
-  rails' heading), vertical level, cross level and gauge deviation. Elastic normal contact feels all
-  four (tests/integration/test_multibody_track_input.py). Rigid normal contact holds every wheelset's
-  bounce and roll at the design track's: vertical level, cross level and the wheelset drop of a
-  gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static value);
-  alignment acts, and a gauge deviation only through the rolling radii in the longitudinal
-  creepages (with the spin held at V/r0 a wider gauge brakes every wheel: a defect, see
-  docs/vehicle-description.md).
+- Track input: the scenario's irregularity (vehicle_mbs.track) as a sampled track frame
+  (multibody.track: s = 0 at the leading wheelset's start position, faded in over the first
+  V * FADE_IN metres), read by every wheelset at its own distance (absolute coordinates: no delays
+  to compute). Alignment with its slope (the rails' heading), vertical level, cross level and gauge
+  deviation. Elastic normal contact feels all four (tests/integration/test_multibody_time_domain.py).
+  Rigid normal contact holds every wheelset's bounce and roll at the design track's: vertical
+  level, cross level and the wheelset drop of a gauge deviation are then not felt (no vertical or
+  roll motion, and Q keeps its static value); alignment acts, and a gauge deviation only through
+  the rolling radii in the longitudinal creepages (with the spin held at V/r0 a wider gauge brakes
+  every wheel: a defect, see docs/vehicle-description.md).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
   rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
   builder.STROKE_MASS so that initial accelerations are consistent.
@@ -35,11 +34,8 @@ import exudyn as exu
 import numpy as np
 
 from ..integrators import INTEGRATORS
+from . import track
 
-#: Track sampling step along the distance [m]
-TRACK_STEP = 0.05
-#: The irregularity fades in along the first FADE_IN seconds of running [s]
-FADE_IN = 1.0
 SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTEGRATORS.items()}
 
 
@@ -73,33 +69,9 @@ class Record:
         return (self.time[-1] - self.time[0]) / self.wall_time if self.wall_time > 0 and len(self.time) > 1 else math.inf
 
 
-def track_table(irregularity, speed: float, start: float, end: float):
-    """(table (5, n), s0, ds): the irregularity sampled every TRACK_STEP over [start, end] [m] (clipped to
-    where a non-periodic irregularity is defined; the kernel reads zero outside), rows alignment,
-    alignment slope [m/m], vertical level, cross level, gauge [m], faded in over s = 0 .. speed * FADE_IN."""
-    if irregularity is not None and not irregularity.periodic:
-        start, end = max(start, float(irregularity.x[0])), min(end, float(irregularity.x[-1]))
-    s = start + TRACK_STEP * np.arange(int(math.floor((end - start) / TRACK_STEP)) + 1)
-    table = np.zeros((5, s.size))
-    if irregularity is None:
-        return table, float(s[0]), TRACK_STEP
-    names = ("alignment", "vertical", "cross_level", "gauge")
-    values = irregularity.at(s, names)
-    slope = irregularity.rate(s, 1.0, ("alignment",))["alignment"]
-    L = speed * FADE_IN
-    u = np.clip(s / L, 0.0, 1.0)
-    w = 0.5 - 0.5 * np.cos(np.pi * u)
-    dw = np.where((s > 0) & (s < L), 0.5 * np.pi / L * np.sin(np.pi * u), 0.0)
-    table[0] = values["alignment"] * w
-    table[1] = slope * w + values["alignment"] * dw
-    table[2] = values["vertical"] * w
-    table[3] = values["cross_level"] * w
-    table[4] = values["gauge"] * w
-    return table, float(s[0]), TRACK_STEP
-
-
 def set_scenario_track(model, scenario, duration: float) -> None:
-    """Give `model` the track input of `scenario`'s [track] section for a run of `duration` [s]."""
+    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: straight,
+    with the irregularity from s = -(wheelbase spread) - 10 m to V duration + 10 m (multibody.track)."""
     from ..track import from_scenario
 
     if scenario.track.irregularity == "none":
@@ -108,8 +80,7 @@ def set_scenario_track(model, scenario, duration: float) -> None:
     lead = leading_wheelset(model)
     bodies = {b.name: b for b in model.description.bodies}
     spread = bodies[lead].cg[0] - min(bodies[w.body].cg[0] for w in model.description.wheelsets)
-    table, s0, ds = track_table(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0)
-    model.contact.set_track(table, s0, ds, bodies[lead].cg[0])
+    model.contact.set_track(track.straight(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0]))
 
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
@@ -135,8 +106,9 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
              integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None) -> Record:
     """Integrate `model` (a builder.Vehicle3D in equilibrium) over `duration` [s] at `step` [s].
 
-    kick [m]: initial lateral displacement of the leading wheelset (with the roll that keeps both
-    wheels' contact, lambda kick / l0, so that the wheel loads start unchanged); clearance [m]: a wheelset further
+    kick [m]: initial lateral displacement of the leading wheelset (on elastic contact with the rise
+    and roll of rigid contact at that shift, `contact.kick_pose`, so that the wheel loads start
+    nearly unchanged); clearance [m]: a wheelset further
     than this from the track centre line stops the run as diverged; progress(k, n): called every
     few hundred steps.
     """
@@ -146,9 +118,10 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if kick and lead is not None:
         q0 = q0.copy()
         q0[model.index[f"{lead}.y"]] += kick
-        w = next(w for w in model.description.wheelsets if w.body == lead)
         if model.contact is not None and model.physics.normal == "elastic":
-            q0[model.index[f"{lead}.phi"]] += model.contact.conicity * kick / w.l0
+            rise, roll = model.contact.kick_pose([w.body for w in model.description.wheelsets].index(lead), kick)
+            q0[model.index[f"{lead}.z"]] += rise
+            q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
     s = settings(duration, step, spectral_radius)
     n_steps = int(s.timeIntegration.numberOfSteps)
@@ -161,30 +134,40 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
-    state = {"row": 0, "step": 0, "stop": None}
+    state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0}
+    dt_sample = stride * step
+    buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
 
     def pre_step(mbs_, t):
-        t = t - step
+        # Exudyn passes the end time of the coming step; the state is at its start: the previous
+        # step's end, or the same start again when the solver retries a step with a smaller one
+        start = state["start"] if t < state["end"] - 1e-12 else state["end"]
+        state["start"], state["end"] = start, t
         k = state["step"]
         state["step"] = k + 1
         if state["stop"] is not None:
             return False
-        if k % stride:
+        if start < state["next"] - 1e-6 * step:
             return True
+        state["next"] += dt_sample
         q = np.asarray(mbs_.systemData.GetODE2Coordinates())
         if not np.all(np.isfinite(q)):
-            state["stop"] = ("diverged", f"non-finite state at t = {t:.3f} s")
+            state["stop"] = ("diverged", f"non-finite state at t = {start:.3f} s")
             return False
         r = state["row"]
-        T[r], Q[r], QD[r], QDD[r] = t, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
+        if r == buffers[0].shape[0]:  # more samples than planned (retried steps): grow
+            buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
+        Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
+        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
         state["row"] = r + 1
         if contact is not None and n_ws:
-            out = contact.evaluate(t, q[cols], QD[r][cols])
-            load[r], lateral[r], xi[r], eta[r], y_rel[r] = out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"], out["eta"], out["y_rel"]
-            if np.abs(y_rel[r]).max() > clearance:
-                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {t:.3f} s")
+            out = contact.evaluate(start, q[cols], QDb[r][cols])
+            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = (out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"],
+                                                    out["eta"], out["y_rel"])
+            if np.abs(YRb[r]).max() > clearance:
+                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {start:.3f} s")
         if progress is not None and k % 500 == 0:
-            progress(k, n_steps)
+            progress(min(k, n_steps), n_steps)
         return state["stop"] is None
 
     mbs.SetPreStepUserFunction(pre_step)
@@ -213,8 +196,8 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if ok is False and state["stop"] is None:
         status, message = "diverged", f"the solver failed at t = {mbs.systemData.GetTime():.3f} s"
     r = state["row"]
-    return Record(T[:r], Q[:r], QD[:r], QDD[:r], list(model.labels), load[:r], lateral[:r], xi[:r], eta[:r], y_rel[:r], status,
-                  message, wall, state.get("signal"))
+    T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r] for b in buffers)
+    return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"))
 
 
 #: Sign of Exudyn's constraint reactions during time integration relative to SolveStatic's: its
