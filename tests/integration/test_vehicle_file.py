@@ -120,3 +120,24 @@ def test_the_hand_edited_file_runs_and_its_spring_stiffens_the_bounce(tmp_path, 
     measured = abs(after) / abs(before)
     assert measured > 1.0
     assert abs(measured - expected) / (expected - 1.0) < 0.05
+
+
+def test_profile_contact_takes_radius_and_nominal_wheel_load_from_the_file(tmp_path):
+    """wheel_rail.contact = 'profiles' with a vehicle file: the contact table's wheel radius is the file's
+    r0 and its nominal load the file's weight over its wheels; wheelsets of two radii are refused."""
+    from vehicle_mbs.contact.geometry import geometry_from_scenario, static_wheel_load
+    from vehicle_mbs.errors import ScenarioError
+
+    d = description_of(load_scenario("type2"))
+    heavier = dataclasses.replace(d, bodies=tuple(dataclasses.replace(b, mass=b.mass + 8000.0) if b.name == "carbody" else b for b in d.bodies))
+    (tmp_path / "v.toml").write_text(dumps(heavier))
+    sc = load_scenario(str(_scenario_with_file(tmp_path, "v.toml")), ["wheel_rail.contact=profiles", "run.model=multibody"])
+    g = geometry_from_scenario(sc)
+    p = sc.vehicle.params
+    assert g["wheelset"].wheel_radius == p.r_0
+    assert g["wheel_load"] == pytest.approx(static_wheel_load(p) + 8000.0 * p.g / 8, rel=1e-12)
+    worn = dataclasses.replace(d, wheelsets=(dataclasses.replace(d.wheelsets[0], r0=0.43),) + d.wheelsets[1:])
+    (tmp_path / "v.toml").write_text(dumps(worn))
+    sc = load_scenario(str(_scenario_with_file(tmp_path, "v.toml")), ["wheel_rail.contact=profiles", "run.model=multibody"])
+    with pytest.raises(ScenarioError, match="vehicle.file"):
+        geometry_from_scenario(sc)

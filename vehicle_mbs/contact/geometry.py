@@ -569,17 +569,26 @@ def static_wheel_load(params) -> float:
 
 def geometry_from_scenario(scenario) -> dict:
     """Profiles, TrackGeometry, WheelsetGeometry and wheel load from a scenario's [wheel_rail]
-    section (and vehicle.r_0); raises ScenarioError naming the key for a bad value."""
+    section (and vehicle.r_0, or with a vehicle file its wheelsets' r0 and its weight over its
+    wheels); raises ScenarioError naming the key for a bad value."""
     wr = scenario.wheel_rail
     p = scenario.vehicle.params
+    radius, nominal = p.r_0, static_wheel_load(p)
+    d = scenario.description
+    if d is not None:
+        radii = sorted({w.r0 for w in d.wheelsets})
+        if len(radii) != 1:
+            raise ScenarioError(f"{scenario.vehicle_file!r} has wheelsets with rolling radii {radii} m; allowed with wheel_rail.contact = "
+                                "'profiles': wheelsets of one nominal radius (one contact table)", scenario.source, "vehicle.file")
+        radius, nominal = radii[0], p.g * sum(b.mass for b in d.bodies) / (2 * len(d.wheelsets))
     wheel = wheel_profile(wr.wheel_profile)
     rail = rail_profile(wr.rail_profile)
     track = TrackGeometry(gauge=wr.gauge, rail_inclination=wr.rail_inclination)
-    wheelset = WheelsetGeometry(flange_back=wr.flange_back, wheel_radius=p.r_0)
+    wheelset = WheelsetGeometry(flange_back=wr.flange_back, wheel_radius=radius)
     if wheelset.flange_back >= track.gauge:
         raise ScenarioError(f"flange-back spacing {wr.flange_back * 1e3:g} mm must be smaller than the gauge {wr.gauge * 1e3:g} mm",
                             scenario.source, "wheel_rail.flange_back")
-    load = wr.wheel_load if wr.wheel_load > 0.0 else static_wheel_load(p)
+    load = wr.wheel_load if wr.wheel_load > 0.0 else nominal
     return {"wheel": wheel, "rail": rail, "track": track, "wheelset": wheelset, "wheel_load": load}
 
 
