@@ -41,15 +41,16 @@ def description_of(scenario):
     return from_parameter_set(scenario.vehicle, {"model": yd.model, "k_series": yd.k_series, "c": yd.c, "b": yd.b, **options})
 
 
-def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0):
+def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0, table=None):
     """The 3-D model of `scenario` at `speed` [m/s] (default run.speed), in static equilibrium;
-    stroke_mass [kg] on each Maxwell stroke (builder.STROKE_MASS for time integration)."""
+    stroke_mass [kg] on each Maxwell stroke (builder.STROKE_MASS for time integration); table: a
+    contact table replacing the scenario's profiles' (wheel_rail.contact = 'profiles')."""
     d = description if description is not None else description_of(scenario)
     wr = scenario.wheel_rail
     d = scaled_creep(d, wr.creep_scale)
     profiles = None
     if wr.contact == "profiles":
-        profiles = ProfileSetup(table_from_scenario(scenario), wr.creep, wr.friction)
+        profiles = ProfileSetup(table_from_scenario(scenario) if table is None else table, wr.creep, wr.friction)
     model = build(d, scenario.run.speed if speed is None else speed, wr.conicity, physics, k_r=scenario.vehicle.params.k_r,
                   g=scenario.vehicle.params.g, stroke_mass=stroke_mass, profiles=profiles)
     model.state["level"] = equilibrium(model)
@@ -167,24 +168,25 @@ TERMS = {
 }
 
 
-def hunting_3d(scenario, physics: Physics, speed: float, lm: LinearModel | None = None):
-    """(hunting eigenvalue [1/s] or None, lateral-vertical coupling [-]) of the 3-D model at speed [m/s]."""
+def hunting_3d(scenario, physics: Physics, speed: float, lm: LinearModel | None = None, **build):
+    """(hunting eigenvalue [1/s] or None, lateral-vertical coupling [-]) of the 3-D model at speed [m/s]
+    (`build`: further arguments of build_scenario)."""
     lm = lm or LinearModel.from_scenario(scenario)
-    model = build_scenario(scenario, physics, speed)
+    model = build_scenario(scenario, physics, speed, **build)
     s, shapes, coupling = lateral_eigen(model)
     st = scenario.stability
     h = hunting_of(model, lm, s, shapes, st.max_frequency, st.hunting)
     return (None if h is None else complex(s[h])), coupling
 
 
-def critical_speed_3d(scenario, physics: Physics, lm=None, points: int = 12, tol_kmh: float = 0.1):
+def critical_speed_3d(scenario, physics: Physics, lm=None, points: int = 12, tol_kmh: float = 0.1, **build):
     """Lowest speed [m/s] at which the 3-D model's hunting zeta reaches 0 (None: stable up to
-    stability.speed_max): a grid of `points` speeds, then Brent's method."""
+    stability.speed_max): a grid of `points` speeds, then Brent's method (`build`: as hunting_3d)."""
     lm = lm or LinearModel.from_scenario(scenario)
     st = scenario.stability
 
     def zeta(v):
-        s, _ = hunting_3d(scenario, physics, v, lm)
+        s, _ = hunting_3d(scenario, physics, v, lm, **build)
         return -1.0 if s is None else s.real / abs(s)
 
     grid = np.linspace(st.speed_min, st.speed_max, points)

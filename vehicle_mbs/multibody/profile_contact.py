@@ -125,6 +125,35 @@ def kernel_table(table) -> np.ndarray:
     return np.ascontiguousarray(out)
 
 
+_POSITIVE = ("N", "a", "b", "kh", "C11", "C22", "C23", "a2", "b2", "kh2")
+
+
+def tangent_table(table):
+    """The linear contact geometry of `table` at the centre: a ContactTable on the same grid whose
+    columns (radii, contact angles, contact positions, roll and rise, and the Hertz and Kalker values
+    that follow the curvatures) are their value at y = 0 plus their slope there (central difference
+    over one table step) times y, one point per wheel (no secondary point); for the linear model of
+    the same geometry (tangent conicity, contact-angle and roll coefficients). Positive quantities
+    (semi-axes, Hertz constants, loads, Kalker coefficients) are kept above 1e-3 of their centre value
+    where the straight line would cross zero, far from the centre."""
+    from ..contact.geometry import FIELDS, FLAGS, ContactTable
+
+    h = float(table.y[1] - table.y[0])
+    p, m, c = table.at(h), table.at(-h), table.at(0.0)
+    columns = {}
+    for name in FIELDS:
+        if name in FLAGS:
+            columns[name] = np.zeros_like(table.y)
+        elif name.startswith("gap2"):
+            columns[name] = np.full_like(table.y, NO_GAP)
+        else:
+            line = getattr(c, name) + (getattr(p, name) - getattr(m, name)) / (2 * h) * table.y
+            if name.split("_")[0] in _POSITIVE:
+                line = np.maximum(line, 1e-3 * getattr(c, name))
+            columns[name] = line
+    return ContactTable(table.y, columns, table.meta)
+
+
 def _distance(x: float, y: float) -> float:
     """|x - y| [m] of two points' lateral positions; 1 mm if only one of them exists, 0 if neither."""
     if math.isnan(x) and math.isnan(y):

@@ -1,0 +1,174 @@
+"""Per-wheel profile contact on the 3-D vehicle (issue 13); report: validation/contact_3d.md.
+
+1. Force balance at rest: the wheel loads Q of the levelled, statically solved vehicle on S1002/60E1
+   sum to its weight (tolerance 1e-6 relative, statics), left = right.
+2. Centre linearisation: the nonlinear 3-D model on the profiles (Exudyn's linearisation at the
+   centred equilibrium, creep 'kalker-linear' so that the creep law is linear too) against the 3-D
+   model on the tangent contact geometry (profile_contact.tangent_table: every column of the table
+   linear in the shift with its central slope at the centre): hunting eigenvalue at three speeds
+   and the linear critical speed, tolerance 1 % (issue 13). Then how far the paper's equivalent-
+   conicity model (the 3-D model with conicity contact, and the eigen model) is from it at the
+   tangent conicity and at the EN 15302 equivalent conicity for 3 mm.
+3. Nadal: a wheelset held on its left flange (rigid-contact pose 0.5 mm beyond the flange contact
+   shift) and yawed by a forced angle of attack; the left wheel's Y/Q against Nadal's limit
+   (tan d - mu)/(1 + mu tan d) at the flange's contact angle d (Y positive towards the field side,
+   the force of the wheel on the rail). Claims: without friction Y/Q = tan d (1e-3); with friction
+   Y/Q falls as the angle grows (the friction on the flange, opposing the climb, takes a larger
+   share of the saturated creep force) and never below Nadal's value, its lower bound reached when
+   the whole friction force acts against the climb.
+
+Run: python validation/contact_3d.py
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from vehicle_mbs.analysis.acceptance import nadal_limit
+from vehicle_mbs.contact.geometry import table_from_scenario
+from vehicle_mbs.linear.assembly import LinearModel
+from vehicle_mbs.linear.stability import critical_speed
+from vehicle_mbs.multibody.builder import FULL
+from vehicle_mbs.multibody.crosscheck import build_scenario, critical_speed_3d, hunting_3d
+from vehicle_mbs.multibody.profile_contact import ProfileContact, tangent_table
+from vehicle_mbs.scenario import load_scenario
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import SCENARIO, header, run, write_report  # noqa: E402
+
+PATHS = ("vehicle_mbs/multibody", "vehicle_mbs/contact", "vehicle_mbs/elements", "vehicle_mbs/vehicle", "vehicle_mbs/parameters")
+TOL_CENTRE = 0.01
+SPEEDS_KMH = (300.0, 350.0, 400.0)
+ANGLES_MRAD = (0.0, 2.0, 5.0, 10.0, 20.0, 40.0, 80.0)
+
+
+def _kmh(v):
+    return "stable" if v is None else f"{v * 3.6:.1f}"
+
+
+def force_balance(sc) -> tuple[list, bool]:
+    model = build_scenario(sc, FULL, sc.run.speed)
+    q = np.asarray(model.mbs.systemData.GetODE2Coordinates())
+    qd = np.asarray(model.mbs.systemData.GetODE2Coordinates_t())
+    cols = model.state["contact_columns"]
+    out = model.contact.evaluate(0.0, q[cols], qd[cols])
+    p = sc.vehicle.params
+    weight = (p.m_c + 2 * p.m_f + 4 * (p.m_m + p.m_w)) * p.g
+    total = float(out["Qz"].sum())
+    ok = abs(total - weight) / weight < 1e-6 and np.allclose(out["Qz"][:, 0], out["Qz"][:, 1], rtol=1e-9)
+    lines = ["| wheelset | Q left [kN] | Q right [kN] | N tread [kN] | N second point [kN] |", "|---|---|---|---|---|"]
+    for k, w in enumerate(model.description.wheelsets):
+        lines.append(f"| {w.body} | {out['Qz'][k, 0] / 1e3:.3f} | {out['Qz'][k, 1] / 1e3:.3f} | {out['N_A'][k, 0] / 1e3 + out['N_B'][k, 0] / 1e3:.3f}"
+                     f" | {min(out['N_A'][k, 0], out['N_B'][k, 0]) / 1e3:.3f} |")
+    lines.append("")
+    lines.append(f"Sum of Q {total:.2f} N, weight {weight:.2f} N: relative difference {abs(total - weight) / weight:.1e} (tolerance 1e-6). "
+                 f"{'PASS' if ok else 'FAIL'}")
+    return lines, ok
+
+
+def centre(sc) -> tuple[list, bool]:
+    table = table_from_scenario(sc)
+    tangent = tangent_table(table)
+    slopes = table.derivatives(0.0)
+    lam_t = float(slopes["conicity"])
+    lam_3 = float(table.conicity([3e-3])[0])
+    lm = LinearModel.from_scenario(sc)
+    lines = [f"Tangent geometry at the centre (central slopes over one table step, {table.y[1] - table.y[0]:.0e} m): conicity "
+             f"{lam_t:.4f}, contact angle slope {slopes['contact_angle']:.3f} rad/m, roll slope {slopes['roll']:.5f} rad/m; "
+             f"EN 15302 equivalent conicity at 3 mm {lam_3:.4f}.", "",
+             "| speed [km/h] | profiles: s [1/s] | tangent geometry: s [1/s] | rel. difference |", "|---|---|---|---|"]
+    ok = True
+    worst = 0.0
+    for v in SPEEDS_KMH:
+        a, _ = hunting_3d(sc, FULL, v / 3.6, lm)
+        b, _ = hunting_3d(sc, FULL, v / 3.6, lm, table=tangent)
+        d = abs(a - b) / abs(a)
+        worst = max(worst, d)
+        lines.append(f"| {v:.0f} | {a.real:+.4f} {a.imag:+.3f}j | {b.real:+.4f} {b.imag:+.3f}j | {d:.2e} |")
+    ok &= worst <= TOL_CENTRE
+    t0 = time.perf_counter()
+    vc_a = critical_speed_3d(sc, FULL, lm)
+    vc_b = critical_speed_3d(sc, FULL, lm, table=tangent)
+    cost = time.perf_counter() - t0
+    lines += ["", f"Largest difference {worst:.2e} (tolerance {TOL_CENTRE:.0%}). {'PASS' if worst <= TOL_CENTRE else 'FAIL'}", ""]
+    rel = None if vc_a is None or vc_b is None else abs(vc_a - vc_b) / vc_a
+    ok &= rel is not None and rel <= TOL_CENTRE
+    lines.append(f"Linear critical speed: profiles {_kmh(vc_a)} km/h, tangent geometry {_kmh(vc_b)} km/h"
+                 + ("" if rel is None else f" (relative difference {rel:.2e}, tolerance {TOL_CENTRE:.0%})") + f"; {cost:.0f} s for both.")
+    lines += ["", "The paper's equivalent-conicity model on the same vehicle (linear creep, no spin, no contact-angle or roll terms):", "",
+              "| model | conicity | hunting s at 350 km/h [1/s] | linear critical speed [km/h] |", "|---|---|---|---|"]
+    for label, lam in (("tangent conicity", lam_t), ("equivalent conicity at 3 mm", lam_3)):
+        cs = sc.with_changes(wheel_rail={"contact": "conicity", "conicity": lam})
+        s3, _ = hunting_3d(cs, FULL, 350 / 3.6)
+        v3 = critical_speed_3d(cs, FULL)
+        ve = critical_speed(LinearModel.from_scenario(cs), cs.stability.speed_min, cs.stability.speed_max, cs.stability.max_frequency).speed
+        lines.append(f"| 3-D, conicity contact, {label} | {lam:.4f} | {s3.real:+.4f} {s3.imag:+.3f}j | {_kmh(v3)} |")
+        lines.append(f"| eigen model (paper), {label} | {lam:.4f} | - | {_kmh(ve)} |")
+    return lines, ok
+
+
+def nadal(sc) -> tuple[list, bool]:
+    """Y/Q of a left wheel held on its flange against Nadal's limit (docstring, item 3)."""
+    table = table_from_scenario(sc)
+    mu = sc.wheel_rail.friction
+    V = sc.run.speed
+    c = ProfileContact([[0.0, 0.0, 0.43]], table, "shen-hedrick-elkins", mu, [0.0], V, gyroscopic=False)
+    for side in (0, 1):
+        c.set_static_load(0, side, 65e3)
+    y_f = table.flange_contact_shift()[0]
+    y = y_f + 0.5e-3
+    st = table.at(y)
+    lines = [f"Wheelset at y = {y * 1e3:.2f} mm (flange contact from {y_f * 1e3:.2f} mm), rigid-contact rise {st.z_w * 1e6:.1f} um and roll "
+             f"{st.phi_w * 1e3:.3f} mrad, 65 kN static load per wheel, mu = {mu:g}, {V * 3.6:.0f} km/h, Shen-Hedrick-Elkins.", "",
+             "| angle of attack [mrad] | left: N tread [kN] | N flange [kN] | flange angle [rad] | Y/Q | Nadal at that angle | ratio |",
+             "|---|---|---|---|---|---|---|"]
+    ratios = []
+
+    def forces(contact, psi):
+        q = np.array([0.0, y, st.z_w, st.phi_w, 0.0, psi])
+        return contact.evaluate(0.0, q, np.array([V, 0.0, 0.0, 0.0, 0.0, 0.0]))
+
+    frictionless = ProfileContact([[0.0, 0.0, 0.43]], table, "shen-hedrick-elkins", 1e-9, [0.0], V, gyroscopic=False)
+    frictionless.preload[:] = c.preload
+    o = forces(frictionless, 0.01)
+    yq0, d0 = -o["Y"][0, 0] / o["Qz"][0, 0], float(o["delta"][0, 0])
+    for mrad in ANGLES_MRAD:
+        o = forces(c, mrad * 1e-3)
+        Y, Q = -o["Y"][0, 0], o["Qz"][0, 0]  # force of the wheel on the rail, field side positive
+        d = float(o["delta"][0, 0])
+        lim = nadal_limit(d, mu)
+        NA, NB = o["N_A"][0, 0], o["N_B"][0, 0]
+        tread, flange = (NA, NB) if o["yc"][0, 0] > 0.0 and NA < NB else (min(NA, NB), max(NA, NB))
+        ratios.append(Y / Q / lim)
+        lines.append(f"| {mrad:g} | {tread / 1e3:.2f} | {flange / 1e3:.2f} | {d:.3f} | {Y / Q:.3f} | {lim:.3f} | {Y / Q / lim:.3f} |")
+    ok0 = abs(yq0 / np.tan(d0) - 1.0) < 1e-3
+    ok = bool(ok0 and min(ratios) >= 1.0 - 1e-9 and np.all(np.diff(ratios) <= 1e-9))
+    lines += ["", f"Without friction (mu = 1e-9): Y/Q {yq0:.4f}, tan d {np.tan(d0):.4f} (claim 1e-3). With mu = {mu:g}, Y/Q falls "
+              f"with the angle of attack towards Nadal's value and stays above it ({ratios[-1]:.3f} of it at {ANGLES_MRAD[-1]:g} mrad: "
+              "the flange's longitudinal creepage, from its larger rolling radius, takes part of the saturated friction force, so the "
+              f"whole of it acts against the climb only at larger angles). {'PASS' if ok else 'FAIL'}"]
+    return lines, ok
+
+
+def main() -> int:
+    sc = load_scenario(SCENARIO, ["wheel_rail.contact=profiles", "wheel_rail.creep=kalker-linear"])
+    start = time.perf_counter()
+    sections = [("Force balance at rest", force_balance(sc)), ("Centre linearisation", centre(sc)),
+                ("Nadal's limit at flange climbing", nadal(sc.with_changes(wheel_rail={"creep": "shen-hedrick-elkins"})))]
+    text = header("Per-wheel profile contact on the 3-D vehicle", Path(__file__).name, time.perf_counter() - start, sc.vehicle.params,
+                  paths=PATHS)
+    ok = True
+    for title, (lines, passed) in sections:
+        text += [f"## {title}", ""] + lines + [""]
+        ok &= passed
+    text += ["## Bifurcation on the 3-D model", "", "See validation/bifurcation_3d.md.", ""]
+    write_report(__file__, "\n".join(text) + "\n")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    run(main)
