@@ -131,8 +131,9 @@ def main() -> int:
         dv = "-" if t["delta_critical_speed_kmh"] is None else f"{t['delta_critical_speed_kmh']:+.1f}"
         L.append(f"| {t['term']} | {f} | {z} | {v} | {dv} |")
     L += ["\nReading the table:\n",
-          "- Gravity with the levelled suspension preloads (the P-delta roll terms of the car body and frames on their springs) "
-          "changes the hunting mode very little.\n",
+          "- Gravity with the levelled suspension preloads (the P-delta roll terms of the car body and frames on their springs, "
+          "and the motors' weight turning with their frames through the joints that hold them, which `ComputeLinearizedSystem` "
+          "leaves out and `linearize.constraint_stiffness` adds) changes the hunting mode very little.\n",
           "- The gyroscopic moment of the spin acts about the roll axis for a yawing wheelset; with the wheelsets' roll held "
           "(rigid contact, the paper's assumption) it has no effect at all.\n",
           "- Letting the wheelsets bounce and roll on the elastic contact (k_r per wheel, the coned tread's normal tilted with "
