@@ -2,14 +2,16 @@
 
 Forward motion: absolute coordinates. Every body is a NodeRigidBodyRxyz (6 coordinates: the
 displacement [m] of its centre of gravity from the reference position and Tait-Bryan angles
-[rad]) that starts with the running velocity V along x; the reference body (the car body) follows
-a prescribed trolley, x = x_0 + V t (a coordinate constraint with an offset user function). Why
-absolute motion and not a frame moving at V: on curved track the bodies then really move along
-the curve, and centrifugal and gravity effects follow from the rigid-body equations instead of
-correction terms; the trolley becomes a point moving along the track centre line.
+[rad]) that starts with the running velocity V along x (on the straight where every run starts);
+the reference body (the car body) is held longitudinally to a kinematic trolley that moves along
+the track centre line at V (module trolley). Why absolute motion and not a frame moving at V: on
+curved track the bodies really move along the curve, and centrifugal and gravity effects follow
+from the rigid-body equations instead of correction terms. The Rxyz angles are singular only at a
+pitch of 90 degrees; a heading of any size (the yaw, the last rotation) is regular.
 
 - Motions a body does not have (its description's `free`) are held to `joint_to`: to the track by
-  coordinate constraints (x by the trolley's motion), to another body by an ObjectJointGeneric
+  the body's own trolley (the wheelsets' pitch, and with rigid normal contact their bounce and roll,
+  in the track frame at the body's distance), to another body by an ObjectJointGeneric
   at the body's centre of gravity (e.g. a motor that only moves laterally on its frame).
 - Bushings, spring-dampers along an axis and torsion bars: Exudyn's native
   ObjectConnectorRigidBodySpringDamper (C++), stiffness and damping matrices k a a^T, c a a^T in the
@@ -41,6 +43,7 @@ import numpy as np
 from ..vehicle.description import MOTIONS, TRACK, VehicleDescription
 from .forces import AxialElements, AxialSpec
 from .profile_contact import ProfileContact, ProfileSetup
+from .trolley import ROTATIONS, TRANSLATIONS, Trolleys
 from .wheel_rail import ConicityContact
 
 #: coordinate label suffix of each motion (Rxyz node coordinate order)
@@ -110,12 +113,9 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     ground = mbs.AddObject(eii.ObjectGround())
-    ground_node = mbs.AddNode(eii.NodePointGround())
-    ground_coordinate = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
     clock = {"static": False}
 
-    def trolley(mbs_, t, itemNumber, offset):
-        return 0.0 if clock["static"] else speed * t
+    trolleys = Trolleys(speed, clock)
 
     bodies = {b.name: b for b in d.bodies}
     nodes, objects, markers = {}, {}, {}
@@ -137,12 +137,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
             markers[key] = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=objects[body], localPosition=local))
         return markers[key]
 
-    def lock_to_track(body, motion):
-        coordinate = MOTIONS.index(motion)
-        marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nodes[body], coordinate=coordinate))
-        extra = {"offsetUserFunction": trolley} if motion == "x" else {}
-        return mbs.AddObject(eii.CoordinateConstraint(name=f"lock_{body}_{motion}", markerNumbers=[ground_coordinate, marker], **extra))
-
+    held = {}  # body -> motions held to the track (by its trolley)
     for b in d.bodies:
         locked = list(b.locked)
         if b.name == d.reference_body and "x" not in locked:
@@ -150,19 +145,22 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         if not locked:
             continue
         if b.joint_to == TRACK or (b.name == d.reference_body and b.locked == ()):
-            for motion in locked:
-                lock_to_track(b.name, motion)
+            held[b.name] = locked
         else:
             if b.name == d.reference_body:
-                lock_to_track(b.name, "x")
+                held[b.name] = ["x"]
             axes = [1 if m in b.locked else 0 for m in MOTIONS]
             mbs.AddObject(eii.ObjectJointGeneric(name=f"joint_{b.name}", markerNumbers=[rigid_marker(b.joint_to, b.cg), rigid_marker(b.name, b.cg)],
                                                  constrainedAxes=axes))
-    wheelset_bodies = [w.body for w in d.wheelsets]
-    normal_locks = {}  # wheelset -> {motion: the lock that is its rigid normal contact}
     if physics.normal == "rigid":
-        for name in wheelset_bodies:
-            normal_locks[name] = {motion: lock_to_track(name, motion) for motion in ("z", "roll") if motion in bodies[name].free}
+        for w in d.wheelsets:
+            held.setdefault(w.body, []).extend(m for m in ("z", "roll") if m in bodies[w.body].free)
+    ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+    normal_locks = {}  # wheelset -> {motion: the trolley joint that holds it as rigid normal contact}
+    for name, motions in held.items():
+        joints = _hold_to_trolley(mbs, trolleys, ground_marker, rigid_marker(name, bodies[name].cg), name, bodies[name].cg, motions)
+        if physics.normal == "rigid" and name in {w.body for w in d.wheelsets}:
+            normal_locks[name] = {m: joint for joint, held_motions in joints for m in held_motions if m in ("z", "roll")}
 
     preload_elements = {}
     for e in d.elements:
@@ -222,7 +220,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         node = mbs.GetNode(n)
         if node["nodeType"] == "GenericODE2":
             labels[mbs.GetNodeODE2Index(n)] = node["name"]
-    state = {"clock": clock, "g": g, "k_r": k_r, "normal_locks": normal_locks}
+    state = {"clock": clock, "g": g, "k_r": k_r, "trolleys": trolleys, "normal_locks": normal_locks}
     if axial is not None:  # global ODE2 index of each coordinate of the axial user object
         state["axial_columns"] = np.array([mbs.GetNodeODE2Index(nodes[name]) + k for name in rigid for k in range(6)]
                                           + [mbs.GetNodeODE2Index(node) for node in internal_nodes])
@@ -231,6 +229,36 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     model = Vehicle3D(SC, mbs, d, physics, speed, labels, nodes, axial, contact, preload_elements, state=state)
     model.build_time = time.perf_counter() - start
     return model
+
+
+def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) -> list:
+    """Hold `motions` of body `name` to its trolley (module trolley): the translations and the first
+    rotation in one ObjectJointGeneric, each further rotation in one of its own; returns
+    [(joint object number, the motions it holds)]."""
+    k = trolleys.add(cg)
+    translations = tuple(m for m in motions if m in TRANSLATIONS)
+    rotations = [m for m in MOTIONS if m in ROTATIONS and m in motions]
+    groups = [(translations, rotations[:1])] + [((), [r]) for r in rotations[1:]]
+    joints = []
+    for n, (moves, turns) in enumerate(groups):
+        if not moves and not turns:
+            continue
+        axes = [1 if m in moves or m in turns else 0 for m in MOTIONS]
+
+        def offset(mbs_, t, itemNumber, parameters, k=k, moves=moves):
+            return trolleys.offsets(k, t, moves)
+
+        number = mbs.AddObject(eii.ObjectJointGeneric(name=f"trolley_{name}_{n}", markerNumbers=[ground_marker, marker], constrainedAxes=axes,
+                                                      offsetUserFunction=offset))
+        joints.append((number, tuple(moves) + tuple(turns)))
+    return joints
+
+
+def set_track(model, table) -> None:
+    """Put `model` on the track `table` (multibody.track.TrackTable): its contact and its trolleys."""
+    model.state["trolleys"].set_track(table)
+    if model.contact is not None:
+        model.contact.set_track(table)
 
 
 def _native_matrices(e):
