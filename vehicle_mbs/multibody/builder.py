@@ -156,8 +156,11 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         for w in d.wheelsets:
             held.setdefault(w.body, []).extend(m for m in ("z", "roll") if m in bodies[w.body].free)
     ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+    normal_locks = {}  # wheelset -> {motion: the trolley joint that holds it as rigid normal contact}
     for name, motions in held.items():
-        _hold_to_trolley(mbs, trolleys, ground_marker, rigid_marker(name, bodies[name].cg), name, bodies[name].cg, motions)
+        joints = _hold_to_trolley(mbs, trolleys, ground_marker, rigid_marker(name, bodies[name].cg), name, bodies[name].cg, motions)
+        if physics.normal == "rigid" and name in {w.body for w in d.wheelsets}:
+            normal_locks[name] = {m: joint for joint, held_motions in joints for m in held_motions if m in ("z", "roll")}
 
     preload_elements = {}
     for e in d.elements:
@@ -217,7 +220,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         node = mbs.GetNode(n)
         if node["nodeType"] == "GenericODE2":
             labels[mbs.GetNodeODE2Index(n)] = node["name"]
-    state = {"clock": clock, "g": g, "k_r": k_r, "trolleys": trolleys}
+    state = {"clock": clock, "g": g, "k_r": k_r, "trolleys": trolleys, "normal_locks": normal_locks}
     if axial is not None:  # global ODE2 index of each coordinate of the axial user object
         state["axial_columns"] = np.array([mbs.GetNodeODE2Index(nodes[name]) + k for name in rigid for k in range(6)]
                                           + [mbs.GetNodeODE2Index(node) for node in internal_nodes])
@@ -228,13 +231,15 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     return model
 
 
-def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) -> None:
+def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) -> list:
     """Hold `motions` of body `name` to its trolley (module trolley): the translations and the first
-    rotation in one ObjectJointGeneric, each further rotation in one of its own."""
+    rotation in one ObjectJointGeneric, each further rotation in one of its own; returns
+    [(joint object number, the motions it holds)]."""
     k = trolleys.add(cg)
     translations = tuple(m for m in motions if m in TRANSLATIONS)
     rotations = [m for m in MOTIONS if m in ROTATIONS and m in motions]
     groups = [(translations, rotations[:1])] + [((), [r]) for r in rotations[1:]]
+    joints = []
     for n, (moves, turns) in enumerate(groups):
         if not moves and not turns:
             continue
@@ -243,8 +248,10 @@ def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) ->
         def offset(mbs_, t, itemNumber, parameters, k=k, moves=moves):
             return trolleys.offsets(k, t, moves)
 
-        mbs.AddObject(eii.ObjectJointGeneric(name=f"trolley_{name}_{n}", markerNumbers=[ground_marker, marker], constrainedAxes=axes,
-                                             offsetUserFunction=offset))
+        number = mbs.AddObject(eii.ObjectJointGeneric(name=f"trolley_{name}_{n}", markerNumbers=[ground_marker, marker], constrainedAxes=axes,
+                                                      offsetUserFunction=offset))
+        joints.append((number, tuple(moves) + tuple(turns)))
+    return joints
 
 
 def set_track(model, table) -> None:
