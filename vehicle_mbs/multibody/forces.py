@@ -105,12 +105,12 @@ class AxialElements:
 
     def evaluate(self, q, qd):
         """Generalised forces (n,) [N, N*m] and mass matrix (n, n) [kg, kg*m, kg*m^2] at (q, qd)."""
-        key = (tuple(q), tuple(qd))
-        if key != self._key:
+        q, qd = list(q), list(qd)  # Exudyn passes lists; the cache compares them in C
+        if (q, qd) != self._key:
             kernels.axial_terms(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self.refs, self.ia, self.ib, self.ra, self.rb,
                                 self.axis, self.delta0, self.kind, self.col_s, self.k, self.c, self.b, self.m_vm, self.blow, self.ratio,
                                 self.limit, self.k_stop, self.stroke_mass, self.cols, self.n, self._force, self._mass, self.outputs)
-            self._key = key
+            self._key = (q, qd)
         return self._force, self._mass
 
     # -- Exudyn user functions ----------------------------------------------------------------------

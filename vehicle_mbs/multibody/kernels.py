@@ -74,17 +74,15 @@ def _point(r_local, p, v, R, G, w, a, lever, pos, vel, J, acc):
     """Lever R r, position, velocity, Jacobian J (3 x 6) and convective acceleration of a body point."""
     for i in range(3):
         lever[i] = R[i, 0] * r_local[0] + R[i, 1] * r_local[1] + R[i, 2] * r_local[2]
-    t = np.empty(3)
-    _cross(w, lever, t)
-    for i in range(3):
-        pos[i] = p[i] + lever[i]
-        vel[i] = v[i] + t[i]
-    t2 = np.empty(3)
-    _cross(w, t, t2)
-    t3 = np.empty(3)
-    _cross(a, lever, t3)
-    for i in range(3):
-        acc[i] = t2[i] + t3[i]
+    # t = w x lever; acc = w x t + a x lever (scalars: no heap arrays on the hot path)
+    t0 = w[1] * lever[2] - w[2] * lever[1]
+    t1 = w[2] * lever[0] - w[0] * lever[2]
+    t2 = w[0] * lever[1] - w[1] * lever[0]
+    pos[0], pos[1], pos[2] = p[0] + lever[0], p[1] + lever[1], p[2] + lever[2]
+    vel[0], vel[1], vel[2] = v[0] + t0, v[1] + t1, v[2] + t2
+    acc[0] = (w[1] * t2 - w[2] * t1) + (a[1] * lever[2] - a[2] * lever[1])
+    acc[1] = (w[2] * t0 - w[0] * t2) + (a[2] * lever[0] - a[0] * lever[2])
+    acc[2] = (w[0] * t1 - w[1] * t0) + (a[0] * lever[1] - a[1] * lever[0])
     # J = [I, -[lever]x G]
     for i in range(3):
         for j in range(3):
@@ -125,8 +123,6 @@ def axial_terms(q, qd, refs, ia, ib, ra, rb, axis, delta0, kind, col_s, k, c, b,
     """
     force[:] = 0.0
     mass[:, :] = 0.0
-    pA, vA, RA, GA, wA, aA = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
-    pB, vB, RB, GB, wB, aB = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
     la, Pa, Va, Ja, Aa = np.empty(3), np.empty(3), np.empty(3), np.empty((3, 6)), np.empty(3)
     lb, Pb, Vb, Jb, Ab = np.empty(3), np.empty(3), np.empty(3), np.empty((3, 6)), np.empty(3)
     e, ed, edd, tmp, tmp2 = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
@@ -134,11 +130,15 @@ def axial_terms(q, qd, refs, ia, ib, ra, rb, axis, delta0, kind, col_s, k, c, b,
     gc = np.empty(13)
     h = np.empty(13)
     dirv = np.empty(13)
+    m = refs.shape[0]  # each rigid node's state once, shared by the elements on it
+    p, v, R, G, w, a = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3, 3)), np.empty((m, 3, 3)), np.empty((m, 3)), np.empty((m, 3))
+    for node in range(m):
+        _body(q, qd, node, refs, p[node], v[node], R[node], G[node], w[node], a[node])
     for el in range(ia.shape[0]):
-        _body(q, qd, ia[el], refs, pA, vA, RA, GA, wA, aA)
-        _body(q, qd, ib[el], refs, pB, vB, RB, GB, wB, aB)
-        _point(ra[el], pA, vA, RA, GA, wA, aA, la, Pa, Va, Ja, Aa)
-        _point(rb[el], pB, vB, RB, GB, wB, aB, lb, Pb, Vb, Jb, Ab)
+        A, B = ia[el], ib[el]
+        RA, GA, wA, aA = R[A], G[A], w[A], a[A]
+        _point(ra[el], p[A], v[A], RA, GA, wA, aA, la, Pa, Va, Ja, Aa)
+        _point(rb[el], p[B], v[B], R[B], G[B], w[B], a[B], lb, Pb, Vb, Jb, Ab)
         for i in range(3):
             e[i] = RA[i, 0] * axis[el, 0] + RA[i, 1] * axis[el, 1] + RA[i, 2] * axis[el, 2]
         _cross(wA, e, ed)
