@@ -7,10 +7,11 @@
   rails' heading), vertical level, cross level and gauge deviation; with rigid normal contact the
   vertical components are not felt (the constraints hold the wheelsets on the design track).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
-  rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
-  builder.STROKE_MASS so that initial accelerations are consistent.
-- Recording: a pre-step function copies all coordinates, rates and accelerations every `stride`
-  steps, with the per-wheel outputs of the contact law at that state (wheel load Q, lateral force Y,
+  rates are read) or TrapezoidalIndex2, fixed step (Exudyn reduces it only after a failed Newton),
+  modified Newton; a Maxwell stroke gets builder.STROKE_MASS so that initial accelerations are consistent.
+- Recording: a pre-step function copies all coordinates, rates and accelerations at every sample
+  time (every `stride` steps; by time, so that a step the solver repeats with a reduced size is
+  recorded once), with the per-wheel outputs of the contact law at that state (wheel load Q, lateral force Y,
   creepages, position relative to the track), which the divergence check reads too.
 - Stop: a non-finite state or a wheelset further than `clearance` [m] from the track centre line
   ('diverged'); Ctrl-C or SIGTERM ('interrupted', the signal number kept).
@@ -126,13 +127,14 @@ def settings(duration: float, step: float, spectral_radius: float = 0.9, relativ
 
 
 def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 200.0, kick: float = 0.0, clearance: float = 0.016,
-             integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None) -> Record:
+             integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None,
+             relative_tolerance: float = 1e-6) -> Record:
     """Integrate `model` (a builder.Vehicle3D in equilibrium) over `duration` [s] at `step` [s].
 
     kick [m]: initial lateral displacement of the leading wheelset (with the roll that keeps both
     wheels' contact, lambda kick / l0, so that the wheel loads start unchanged); clearance [m]: a wheelset further
     than this from the track centre line stops the run as diverged; progress(k, n): called every
-    few hundred steps.
+    few hundred steps; relative_tolerance [-]: Newton's (`settings`).
     """
     mbs = model.mbs
     q0 = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Initial))
@@ -144,7 +146,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
         if model.contact is not None and model.physics.normal == "elastic":
             q0[model.index[f"{lead}.phi"]] += model.contact.conicity * kick / w.l0
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
-    s = settings(duration, step, spectral_radius)
+    s = settings(duration, step, spectral_radius, relative_tolerance)
     n_steps = int(s.timeIntegration.numberOfSteps)
     stride = max(1, int(round(1.0 / (sample_rate * step))))
     n = len(model.labels)
@@ -155,30 +157,33 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
-    state = {"row": 0, "step": 0, "stop": None}
+    period = stride * step
+    state = {"row": 0, "stop": None}
 
     def pre_step(mbs_, t):
-        t = t - step
-        k = state["step"]
-        state["step"] = k + 1
+        # Called with the step's end time t while the state is still the one at its start, t - h: that
+        # state is recorded when it reaches the next sample time (row r at r * period). A step the solver
+        # repeats with a reduced h (adaptive step after a failed Newton) is not recorded twice.
         if state["stop"] is not None:
             return False
-        if k % stride:
+        t = t - mbs_.sys["dynamicSolver"].it.currentStepSize
+        r = state["row"]
+        if t < (r - 1e-6) * period:
             return True
-        q = np.asarray(mbs_.systemData.GetODE2Coordinates())
+        sd = mbs_.systemData
+        q = np.asarray(sd.GetODE2Coordinates())
         if not np.all(np.isfinite(q)):
             state["stop"] = ("diverged", f"non-finite state at t = {t:.3f} s")
             return False
-        r = state["row"]
-        T[r], Q[r], QD[r], QDD[r] = t, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
+        T[r], Q[r], QD[r], QDD[r] = t, q, sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
         state["row"] = r + 1
         if contact is not None and n_ws:
             out = contact.evaluate(t, q[cols], QD[r][cols])
             load[r], lateral[r], xi[r], eta[r], y_rel[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
             if np.abs(y_rel[r]).max() > clearance:
                 state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {t:.3f} s")
-        if progress is not None and k % 500 == 0:
-            progress(k, n_steps)
+        if progress is not None and r % max(1, 500 // stride) == 0:
+            progress(int(round(t / step)), n_steps)
         return state["stop"] is None
 
     mbs.SetPreStepUserFunction(pre_step)
