@@ -4,7 +4,10 @@ report: validation/multibody_time_domain.md.
 1. Kicked runs (1 mm on the leading wheelset, full physics: gravity, elastic contact, gyroscopic
    moment; generalized-alpha without numerical damping): the fitted hunting eigenvalue against the
    linearised 3-D model's at three speeds; goal 2 % on frequency and decay rate.
-2. Step convergence at 450 km/h: the same fit at steps 4, 2, 1 and 0.5 ms.
+2. Step convergence at 450 km/h: the same fit at steps 8, 4, 2, 1 and 0.5 ms; and of a forced
+   response (the benchmark run: 350 km/h on a TB/T 3352 track, generalized-alpha with spectral radius
+   0.9 as `vehicle-mbs run`): the rms of lateral motions, accelerations and wheel forces at steps 8, 4,
+   2 and 1 ms against a 0.5 ms run with Newton tolerance 1e-8.
 3. The time-domain critical speed (sign change of the fitted growth rate, Brent) against the linear
    critical speed of the same model; goal 1 %.
 
@@ -21,7 +24,8 @@ import numpy as np
 
 from vehicle_mbs.multibody.builder import FULL
 from vehicle_mbs.multibody.crosscheck import critical_speed_3d, hunting_3d
-from vehicle_mbs.analysis.multibody_growth import critical_speed, growth_rate
+from vehicle_mbs.analysis.multibody_growth import critical_speed, growth_rate, kicked_model
+from vehicle_mbs.multibody.simulate import set_scenario_track, simulate
 from vehicle_mbs.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -29,7 +33,33 @@ from _common import SCENARIO, header, run, write_report  # noqa: E402
 
 PATHS = ("vehicle_mbs/multibody", "vehicle_mbs/vehicle", "vehicle_mbs/parameters", "scenarios")
 SPEEDS_KMH = (420.0, 450.0, 475.0)
-STEPS = (4e-3, 2e-3, 1e-3, 5e-4)
+STEPS = (8e-3, 4e-3, 2e-3, 1e-3, 5e-4)
+FORCED_STEPS = (8e-3, 4e-3, 2e-3, 1e-3)
+FORCED_DURATION = 10.0  # [s]; rms over t >= FORCED_SKIP [s] (after the 1 s fade-in of the irregularity)
+FORCED_SKIP = 2.0
+
+
+def forced_signals(rec):
+    """Signals of a forced run whose rms the step study compares (name -> samples after FORCED_SKIP)."""
+    use = rec.time >= FORCED_SKIP
+    acc = lambda label: rec.qdd[use, rec.labels.index(label)]  # noqa: E731
+    return {"wheelset 1 lateral [m]": rec.series("wheelset1.y")[use], "wheelset 1 yaw [rad]": rec.series("wheelset1.psi")[use],
+            "frame 1 lateral [m]": rec.series("frame1.y")[use], "car body lateral [m]": rec.series("carbody.y")[use],
+            "frame 1 lateral acceleration [m/s^2]": acc("frame1.y"), "car body lateral acceleration [m/s^2]": acc("carbody.y"),
+            "wheel load w1L [N]": rec.wheel_load[use, 0, 0], "lateral wheel force w1L [N]": rec.wheel_lateral_force[use, 0, 0]}
+
+
+def forced_study(sc_forced):
+    """{step: (rms by signal, wall time [s])} at FORCED_STEPS and the 0.5 ms reference (Newton tolerance 1e-8)."""
+    out = {}
+    for h in (5e-4,) + FORCED_STEPS:
+        model = kicked_model(sc_forced, FULL, sc_forced.run.speed)
+        set_scenario_track(model, sc_forced, FORCED_DURATION)
+        rec = simulate(model, FORCED_DURATION, h, sample_rate=1.0 / h, relative_tolerance=1e-8 if h == 5e-4 else 1e-6)
+        if rec.status != "complete":
+            raise RuntimeError(f"forced run at step {h}: {rec.status} ({rec.message})")
+        out[h] = ({k: float(np.std(v)) for k, v in forced_signals(rec).items()}, rec.wall_time)
+    return out
 
 
 def main() -> int:
@@ -47,6 +77,7 @@ def main() -> int:
         g = growth_rate(sc, FULL, 450 / 3.6, step=h)
         s_fit = g.fit.nearest(s450)
         steps.append((h, s_fit, abs(s_fit - s450) / abs(s450), g.wall_time))
+    forced = forced_study(load_scenario(SCENARIO, ["track.irregularity=tbt3352", f"run.duration={FORCED_DURATION}"]))
     v_lin = critical_speed_3d(sc, FULL)
     v_td, evals = critical_speed(sc, FULL, v_lin - 12 / 3.6, v_lin + 12 / 3.6)
     seconds = time.perf_counter() - start
@@ -80,6 +111,15 @@ def main() -> int:
     orders = [np.log2(errs[i] / errs[i + 1]) for i in range(len(errs) - 1) if errs[i + 1] > 0]
     L += [f"\nObserved order between successive steps: {', '.join(f'{o:.2f}' for o in orders)} (generalized-alpha is second "
           "order; at the smallest steps the fit's own error, not the integrator's, sets the floor).\n",
+          f"Forced response: the benchmark run (350 km/h, TB/T 3352 track, {FORCED_DURATION:g} s, generalized-alpha with spectral "
+          f"radius 0.9 as `vehicle-mbs run`), rms after {FORCED_SKIP:g} s; relative difference from the 0.5 ms run (Newton "
+          "tolerance 1e-8; the others 1e-6):\n",
+          "| signal | rms at 0.5 ms | " + " | ".join(f"{h * 1e3:g} ms" for h in FORCED_STEPS) + " |",
+          "|---|---|" + "---|" * len(FORCED_STEPS)]
+    ref = forced[5e-4][0]
+    for name, value in ref.items():
+        L.append(f"| {name} | {value:.4g} | " + " | ".join(f"{forced[h][0][name] / value - 1:+.1e}" for h in FORCED_STEPS) + " |")
+    L += ["| wall time of the run [s] | " + f"{forced[5e-4][1]:.1f} | " + " | ".join(f"{forced[h][1]:.1f}" for h in FORCED_STEPS) + " |\n",
           "## 3. Critical speed (goal 1 %)\n",
           f"Linear critical speed of the 3-D model (full physics): {v_lin * 3.6:.2f} km/h. Time domain (sign change of the fitted "
           f"growth rate, Brent, {len(evals)} runs): {v_td * 3.6:.2f} km/h; difference {abs(v_td - v_lin) / v_lin * 100:.3f} %.\n",
