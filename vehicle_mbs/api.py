@@ -34,6 +34,9 @@ def with_changes(scenario: Scenario, **sections) -> Scenario:
 
     merged = {name: dataclasses.asdict(getattr(scenario, name)) for name in SCHEMA}
     merged["vehicle"] = {"preset": scenario.vehicle.name, **scenario.vehicle_overrides}
+    if scenario.vehicle_file:  # the file's yaw dampers keep their values unless the scenario gives them
+        merged["vehicle"]["file"] = scenario.vehicle_file
+        merged["yaw_damper"] = {k: v for k, v in merged["yaw_damper"].items() if k in scenario.yaw_damper_keys}
     for name, values in sections.items():
         if name not in merged or not isinstance(values, dict):
             raise ScenarioError(f"{name}={values!r} is not allowed; allowed: a dict of values for one of {', '.join(merged)}",
@@ -44,7 +47,8 @@ def with_changes(scenario: Scenario, **sections) -> Scenario:
     except ScenarioError as e:
         prefix = f"{e.source}: " if e.source else ""
         raise ScenarioError(str(e)[len(prefix):], CHANGES_SOURCE) from None
-    return dataclasses.replace(checked, title=scenario.title, source=scenario.source, text=scenario.text)
+    given = tuple(dict.fromkeys(scenario.yaw_damper_keys + tuple(sections.get("yaw_damper", {}))))  # the keys the scenario gives
+    return dataclasses.replace(checked, title=scenario.title, source=scenario.source, text=scenario.text, yaw_damper_keys=given)
 
 
 def simulate(scenario: Scenario, duration: float | str | None = None, progress: bool = False):

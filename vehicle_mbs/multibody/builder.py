@@ -2,22 +2,26 @@
 
 Forward motion: absolute coordinates. Every body is a NodeRigidBodyRxyz (6 coordinates: the
 displacement [m] of its centre of gravity from the reference position and Tait-Bryan angles
-[rad]) that starts with the running velocity V along x; the reference body (the car body) follows
-a prescribed trolley, x = x_0 + V t (a coordinate constraint with an offset user function). Why
-absolute motion and not a frame moving at V: on curved track the bodies then really move along
-the curve, and centrifugal and gravity effects follow from the rigid-body equations instead of
-correction terms; the trolley becomes a point moving along the track centre line.
+[rad]) that starts with the running velocity V along x (on the straight where every run starts);
+the reference body (the car body) is held longitudinally to a kinematic trolley that moves along
+the track centre line at V (module trolley). Why absolute motion and not a frame moving at V: on
+curved track the bodies really move along the curve, and centrifugal and gravity effects follow
+from the rigid-body equations instead of correction terms. The Rxyz angles are singular only at a
+pitch of 90 degrees; a heading of any size (the yaw, the last rotation) is regular.
 
 - Motions a body does not have (its description's `free`) are held to `joint_to`: to the track by
-  coordinate constraints (x by the trolley's motion), to another body by an ObjectJointGeneric
+  the body's own trolley (the wheelsets' pitch, and with rigid normal contact their bounce and roll,
+  in the track frame at the body's distance), to another body by an ObjectJointGeneric
   at the body's centre of gravity (e.g. a motor that only moves laterally on its frame).
 - Bushings, spring-dampers along an axis and torsion bars: Exudyn's native
   ObjectConnectorRigidBodySpringDamper (C++), stiffness and damping matrices k a a^T, c a a^T in the
   frame of body A's marker. Yaw dampers (with their virtual masses and inerters), Maxwell dampers
   and bump stops: one vectorised ObjectGenericODE2 (`forces.AxialElements`).
-- Wheel-rail forces: one ObjectGenericODE2 over all wheelsets (`wheel_rail.ConicityContact`).
-  Normal contact `rigid` holds each wheelset's bounce and roll by constraints (the paper's model);
-  `elastic` uses the contact stiffness k_r per wheel.
+- Wheel-rail forces: one ObjectGenericODE2 over all wheelsets: the paper's conicity contact
+  (`wheel_rail.ConicityContact`; normal contact `rigid` holds each wheelset's bounce and roll by
+  constraints, the paper's model, `elastic` uses the contact stiffness k_r per wheel) or, given
+  `profiles`, the per-wheel contact of the real profiles (`profile_contact.ProfileContact`, elastic
+  Hertz normal contact).
 - Gravity on every body (`physics.gravity`). Preloads are not typed in: `level()` solves for the
   vertical preload of every suspension bushing with vertical stiffness and every elastic wheel
   contact such that the reference configuration is in equilibrium (least squares, minimum norm
@@ -38,6 +42,8 @@ import numpy as np
 
 from ..vehicle.description import MOTIONS, TRACK, VehicleDescription
 from .forces import AxialElements, AxialSpec
+from .profile_contact import ProfileContact, ProfileSetup
+from .trolley import ROTATIONS, TRANSLATIONS, Trolleys
 from .wheel_rail import ConicityContact
 
 #: coordinate label suffix of each motion (Rxyz node coordinate order)
@@ -85,7 +91,7 @@ class Vehicle3D:
     labels: list
     nodes: dict
     axial: AxialElements | None
-    contact: ConicityContact | None
+    contact: ConicityContact | ProfileContact | None
     preload_elements: dict = field(default_factory=dict)
     state: dict = field(default_factory=dict)
     build_time: float = 0.0
@@ -96,20 +102,20 @@ class Vehicle3D:
 
 
 def build(description: VehicleDescription, speed: float, conicity: float, physics: Physics = FULL, k_r: float = 5e8,
-          g: float = 9.81, stroke_mass: float = 0.0) -> Vehicle3D:
+          g: float = 9.81, stroke_mass: float = 0.0, profiles: ProfileSetup | None = None) -> Vehicle3D:
     """Assemble the Exudyn model of `description` running at `speed` [m/s] with equivalent conicity
-    `conicity` [-]; k_r [N/m] contact stiffness per wheel (elastic normal contact); g [m/s^2]."""
+    `conicity` [-] (conicity contact) or on `profiles` (per-wheel profile contact: physics.normal
+    must be 'elastic'); k_r [N/m] contact stiffness per wheel (elastic conicity contact); g [m/s^2]."""
+    if profiles is not None and physics.normal != "elastic":
+        raise ValueError(f"profile contact has elastic (Hertz) normal contact only, not {physics.normal!r}")
     start = time.perf_counter()
     d = description
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     ground = mbs.AddObject(eii.ObjectGround())
-    ground_node = mbs.AddNode(eii.NodePointGround())
-    ground_coordinate = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
     clock = {"static": False}
 
-    def trolley(mbs_, t, itemNumber, offset):
-        return 0.0 if clock["static"] else speed * t
+    trolleys = Trolleys(speed, clock)
 
     bodies = {b.name: b for b in d.bodies}
     nodes, objects, markers = {}, {}, {}
@@ -131,12 +137,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
             markers[key] = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=objects[body], localPosition=local))
         return markers[key]
 
-    def lock_to_track(body, motion):
-        coordinate = MOTIONS.index(motion)
-        marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nodes[body], coordinate=coordinate))
-        extra = {"offsetUserFunction": trolley} if motion == "x" else {}
-        mbs.AddObject(eii.CoordinateConstraint(name=f"lock_{body}_{motion}", markerNumbers=[ground_coordinate, marker], **extra))
-
+    held = {}  # body -> motions held to the track (by its trolley)
     for b in d.bodies:
         locked = list(b.locked)
         if b.name == d.reference_body and "x" not in locked:
@@ -144,20 +145,22 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         if not locked:
             continue
         if b.joint_to == TRACK or (b.name == d.reference_body and b.locked == ()):
-            for motion in locked:
-                lock_to_track(b.name, motion)
+            held[b.name] = locked
         else:
             if b.name == d.reference_body:
-                lock_to_track(b.name, "x")
+                held[b.name] = ["x"]
             axes = [1 if m in b.locked else 0 for m in MOTIONS]
             mbs.AddObject(eii.ObjectJointGeneric(name=f"joint_{b.name}", markerNumbers=[rigid_marker(b.joint_to, b.cg), rigid_marker(b.name, b.cg)],
                                                  constrainedAxes=axes))
-    wheelset_bodies = [w.body for w in d.wheelsets]
     if physics.normal == "rigid":
-        for name in wheelset_bodies:
-            for motion in ("z", "roll"):
-                if motion in bodies[name].free:
-                    lock_to_track(name, motion)
+        for w in d.wheelsets:
+            held.setdefault(w.body, []).extend(m for m in ("z", "roll") if m in bodies[w.body].free)
+    ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+    normal_locks = {}  # wheelset -> {motion: the trolley joint that holds it as rigid normal contact}
+    for name, motions in held.items():
+        joints = _hold_to_trolley(mbs, trolleys, ground_marker, rigid_marker(name, bodies[name].cg), name, bodies[name].cg, motions)
+        if physics.normal == "rigid" and name in {w.body for w in d.wheelsets}:
+            normal_locks[name] = {m: joint for joint, held_motions in joints for m in held_motions if m in ("z", "roll")}
 
     preload_elements = {}
     for e in d.elements:
@@ -198,9 +201,14 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     contact = None
     if d.wheelsets:
         ws = d.wheelsets
-        contact = ConicityContact([bodies[w.body].cg for w in ws], [w.r0 for w in ws], [w.l0 for w in ws], [w.f_xi for w in ws],
-                                  [w.f_eta for w in ws], [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r,
-                                  physics.gyroscopic, physics.roll_creepage)
+        refs = [bodies[w.body].cg for w in ws]
+        if profiles is not None:
+            contact = ProfileContact(refs, profiles.table, profiles.creep, profiles.friction, [w.spin_inertia for w in ws], speed,
+                                     physics.gyroscopic)
+        else:
+            contact = ConicityContact(refs, [w.r0 for w in ws], [w.l0 for w in ws], [w.f_xi for w in ws], [w.f_eta for w in ws],
+                                      [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r, physics.gyroscopic,
+                                      physics.roll_creepage)
         mbs.AddObject(eii.ObjectGenericODE2(name="wheel_rail", nodeNumbers=[nodes[w.body] for w in ws], forceUserFunction=contact.force))
     mbs.Assemble()
     labels = [""] * mbs.systemData.ODE2Size()
@@ -212,7 +220,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         node = mbs.GetNode(n)
         if node["nodeType"] == "GenericODE2":
             labels[mbs.GetNodeODE2Index(n)] = node["name"]
-    state = {"clock": clock, "g": g, "k_r": k_r}
+    state = {"clock": clock, "g": g, "k_r": k_r, "trolleys": trolleys, "normal_locks": normal_locks}
     if axial is not None:  # global ODE2 index of each coordinate of the axial user object
         state["axial_columns"] = np.array([mbs.GetNodeODE2Index(nodes[name]) + k for name in rigid for k in range(6)]
                                           + [mbs.GetNodeODE2Index(node) for node in internal_nodes])
@@ -221,6 +229,36 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     model = Vehicle3D(SC, mbs, d, physics, speed, labels, nodes, axial, contact, preload_elements, state=state)
     model.build_time = time.perf_counter() - start
     return model
+
+
+def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) -> list:
+    """Hold `motions` of body `name` to its trolley (module trolley): the translations and the first
+    rotation in one ObjectJointGeneric, each further rotation in one of its own; returns
+    [(joint object number, the motions it holds)]."""
+    k = trolleys.add(cg)
+    translations = tuple(m for m in motions if m in TRANSLATIONS)
+    rotations = [m for m in MOTIONS if m in ROTATIONS and m in motions]
+    groups = [(translations, rotations[:1])] + [((), [r]) for r in rotations[1:]]
+    joints = []
+    for n, (moves, turns) in enumerate(groups):
+        if not moves and not turns:
+            continue
+        axes = [1 if m in moves or m in turns else 0 for m in MOTIONS]
+
+        def offset(mbs_, t, itemNumber, parameters, k=k, moves=moves):
+            return trolleys.offsets(k, t, moves)
+
+        number = mbs.AddObject(eii.ObjectJointGeneric(name=f"trolley_{name}_{n}", markerNumbers=[ground_marker, marker], constrainedAxes=axes,
+                                                      offsetUserFunction=offset))
+        joints.append((number, tuple(moves) + tuple(turns)))
+    return joints
+
+
+def set_track(model, table) -> None:
+    """Put `model` on the track `table` (multibody.track.TrackTable): its contact and its trolleys."""
+    model.state["trolleys"].set_track(table)
+    if model.contact is not None:
+        model.contact.set_track(table)
 
 
 def _native_matrices(e):

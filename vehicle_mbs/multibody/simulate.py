@@ -1,18 +1,24 @@
 """Time integration of the 3-D vehicle: track input, solver settings, recording, stop conditions.
 
-- Track input: the scenario's irregularity (vehicle_mbs.track) sampled every TRACK_STEP along the
-  track distance s [m] (s = 0 at the leading wheelset's start position), faded in over the first
-  V * FADE_IN metres by a raised-cosine ramp (as in the lateral model), read by every wheelset at
-  its own distance (absolute coordinates: no delays to compute). Alignment with its slope (the
-  rails' heading), vertical level, cross level and gauge deviation; with rigid normal contact the
-  vertical components are not felt (the constraints hold the wheelsets on the design track).
+- Track input: the scenario's design (track.sections or track.design: straights, clothoids,
+  curves, cant; vehicle_mbs.track.design) with its irregularity (vehicle_mbs.track) as a sampled
+  track frame (multibody.track: s = 0 at the leading wheelset's start position, the irregularity
+  faded in over the first V * FADE_IN metres), read by every wheelset and trolley at its own
+  distance (absolute coordinates: no delays to compute). Alignment with its slope (the
+  rails' heading), vertical level, cross level and gauge deviation. Elastic normal contact feels
+  all four (tests/integration/test_multibody_time_domain.py). Rigid normal contact holds every
+  wheelset's bounce and roll at the design track's: vertical level, cross level and the wheelset
+  drop of a gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static
+  value); alignment acts, and a gauge deviation only through the rolling radii in the longitudinal
+  creepages (with the spin held at V/r0 a wider gauge brakes every wheel: a defect, see
+  docs/vehicle-description.md).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
-  rates are read) or TrapezoidalIndex2, fixed step (Exudyn reduces it only after a failed Newton),
-  modified Newton; a Maxwell stroke gets builder.STROKE_MASS so that initial accelerations are consistent.
-- Recording: a pre-step function copies all coordinates, rates and accelerations at every sample
-  time (every `stride` steps; by time, so that a step the solver repeats with a reduced size is
-  recorded once), with the per-wheel outputs of the contact law at that state (wheel load Q, lateral force Y,
-  creepages, position relative to the track), which the divergence check reads too.
+  rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
+  builder.STROKE_MASS so that initial accelerations are consistent.
+- Recording: a pre-step function copies all coordinates, rates and accelerations every `stride`
+  steps, with the per-wheel outputs of the contact law at that state (wheel load Q, lateral force Y,
+  creepages, position relative to the track), which the divergence check reads too. With rigid
+  normal contact Q adds the share the constraints carry (`constraint_wheel_loads`).
 - Stop: a non-finite state or a wheelset further than `clearance` [m] from the track centre line
   ('diverged'); Ctrl-C or SIGTERM ('interrupted', the signal number kept).
 SI units (s, m, rad, N).
@@ -30,11 +36,9 @@ import exudyn as exu
 import numpy as np
 
 from ..integrators import INTEGRATORS
+from . import track
+from .builder import set_track
 
-#: Track sampling step along the distance [m]
-TRACK_STEP = 0.05
-#: The irregularity fades in along the first FADE_IN seconds of running [s]
-FADE_IN = 1.0
 SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTEGRATORS.items()}
 
 
@@ -68,43 +72,28 @@ class Record:
         return (self.time[-1] - self.time[0]) / self.wall_time if self.wall_time > 0 and len(self.time) > 1 else math.inf
 
 
-def track_table(irregularity, speed: float, start: float, end: float):
-    """(table (5, n), s0, ds): the irregularity sampled every TRACK_STEP over [start, end] [m] (clipped to
-    where a non-periodic irregularity is defined; the kernel reads zero outside), rows alignment,
-    alignment slope [m/m], vertical level, cross level, gauge [m], faded in over s = 0 .. speed * FADE_IN."""
-    if irregularity is not None and not irregularity.periodic:
-        start, end = max(start, float(irregularity.x[0])), min(end, float(irregularity.x[-1]))
-    s = start + TRACK_STEP * np.arange(int(math.floor((end - start) / TRACK_STEP)) + 1)
-    table = np.zeros((5, s.size))
-    if irregularity is None:
-        return table, float(s[0]), TRACK_STEP
-    names = ("alignment", "vertical", "cross_level", "gauge")
-    values = irregularity.at(s, names)
-    slope = irregularity.rate(s, 1.0, ("alignment",))["alignment"]
-    L = speed * FADE_IN
-    u = np.clip(s / L, 0.0, 1.0)
-    w = 0.5 - 0.5 * np.cos(np.pi * u)
-    dw = np.where((s > 0) & (s < L), 0.5 * np.pi / L * np.sin(np.pi * u), 0.0)
-    table[0] = values["alignment"] * w
-    table[1] = slope * w + values["alignment"] * dw
-    table[2] = values["vertical"] * w
-    table[3] = values["cross_level"] * w
-    table[4] = values["gauge"] * w
-    return table, float(s[0]), TRACK_STEP
-
-
 def set_scenario_track(model, scenario, duration: float) -> None:
-    """Give `model` the track input of `scenario`'s [track] section for a run of `duration` [s]."""
+    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: its design
+    (track.sections or track.design; straight without) with the irregularity, from s = -(wheelbase
+    spread) - 10 m to V duration + 10 m (multibody.track)."""
     from ..track import from_scenario
+    from ..track.design import from_scenario as design_of
 
-    if scenario.track.irregularity == "none":
+    design = design_of(scenario.track)
+    if scenario.track.irregularity == "none" and design is None:
         return
-    irr = from_scenario(scenario)
+    irr = None if scenario.track.irregularity == "none" else from_scenario(scenario)
+    set_design_track(model, design, irr, duration)
+
+
+def set_design_track(model, design, irregularity, duration: float) -> None:
+    """Put `model` on `design` (vehicle_mbs.track.design.Design or None) with `irregularity` (or None)
+    for a run of `duration` [s], s = 0 at the leading wheelset's start."""
     lead = leading_wheelset(model)
     bodies = {b.name: b for b in model.description.bodies}
     spread = bodies[lead].cg[0] - min(bodies[w.body].cg[0] for w in model.description.wheelsets)
-    table, s0, ds = track_table(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0)
-    model.contact.set_track(table, s0, ds, bodies[lead].cg[0])
+    table = track.laid(design, irregularity, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0])
+    set_track(model, table)
 
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
@@ -116,6 +105,11 @@ def settings(duration: float, step: float, spectral_radius: float = 0.9, relativ
     ti.endTime = ti.numberOfSteps * step
     ti.verboseMode = 0
     ti.newton.useModifiedNewton = True
+    # a new Jacobian after 3 modified iterations, not 8: in a curve the headings and the cant turn the
+    # bodies away from the configuration of the last Jacobian (R 3000 m, 150 mm, 200 km/h: 4.7 -> 3.5
+    # iterations per step, 27 % less CPU); the straight runs measured never need a fourth iteration
+    ti.newton.maxModifiedNewtonIterations = 3
+    ti.newton.maxModifiedNewtonRestartIterations = 3
     ti.newton.relativeTolerance = relative_tolerance
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
@@ -131,8 +125,9 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
              relative_tolerance: float = 1e-6) -> Record:
     """Integrate `model` (a builder.Vehicle3D in equilibrium) over `duration` [s] at `step` [s].
 
-    kick [m]: initial lateral displacement of the leading wheelset (with the roll that keeps both
-    wheels' contact, lambda kick / l0, so that the wheel loads start unchanged); clearance [m]: a wheelset further
+    kick [m]: initial lateral displacement of the leading wheelset (on elastic contact with the rise
+    and roll of rigid contact at that shift, `contact.kick_pose`, so that the wheel loads start
+    nearly unchanged); clearance [m]: a wheelset further
     than this from the track centre line stops the run as diverged; progress(k, n): called every
     few hundred steps; relative_tolerance [-]: Newton's (`settings`).
     """
@@ -142,9 +137,10 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if kick and lead is not None:
         q0 = q0.copy()
         q0[model.index[f"{lead}.y"]] += kick
-        w = next(w for w in model.description.wheelsets if w.body == lead)
         if model.contact is not None and model.physics.normal == "elastic":
-            q0[model.index[f"{lead}.phi"]] += model.contact.conicity * kick / w.l0
+            rise, roll = model.contact.kick_pose([w.body for w in model.description.wheelsets].index(lead), kick)
+            q0[model.index[f"{lead}.z"]] += rise
+            q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
     s = settings(duration, step, spectral_radius, relative_tolerance)
     n_steps = int(s.timeIntegration.numberOfSteps)
@@ -157,33 +153,40 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
-    period = stride * step
-    state = {"row": 0, "stop": None}
+    state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0}
+    dt_sample = stride * step
+    buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
 
     def pre_step(mbs_, t):
-        # Called with the step's end time t while the state is still the one at its start, t - h: that
-        # state is recorded when it reaches the next sample time (row r at r * period). A step the solver
-        # repeats with a reduced h (adaptive step after a failed Newton) is not recorded twice.
+        # Exudyn passes the end time of the coming step; the state is at its start: the previous
+        # step's end, or the same start again when the solver retries a step with a smaller one
+        start = state["start"] if t < state["end"] - 1e-12 else state["end"]
+        state["start"], state["end"] = start, t
+        k = state["step"]
+        state["step"] = k + 1
         if state["stop"] is not None:
             return False
-        t = t - mbs_.sys["dynamicSolver"].it.currentStepSize
-        r = state["row"]
-        if t < (r - 1e-6) * period:
+        if start < state["next"] - 1e-6 * step:
             return True
-        sd = mbs_.systemData
-        q = np.asarray(sd.GetODE2Coordinates())
+        state["next"] += dt_sample
+        q = np.asarray(mbs_.systemData.GetODE2Coordinates())
         if not np.all(np.isfinite(q)):
-            state["stop"] = ("diverged", f"non-finite state at t = {t:.3f} s")
+            state["stop"] = ("diverged", f"non-finite state at t = {start:.3f} s")
             return False
-        T[r], Q[r], QD[r], QDD[r] = t, q, sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
+        r = state["row"]
+        if r == buffers[0].shape[0]:  # more samples than planned (retried steps): grow
+            buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
+        Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
+        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
         state["row"] = r + 1
         if contact is not None and n_ws:
-            out = contact.evaluate(t, q[cols], QD[r][cols])
-            load[r], lateral[r], xi[r], eta[r], y_rel[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
-            if np.abs(y_rel[r]).max() > clearance:
-                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {t:.3f} s")
-        if progress is not None and r % max(1, 500 // stride) == 0:
-            progress(int(round(t / step)), n_steps)
+            out = contact.evaluate(start, q[cols], QDb[r][cols])
+            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = (out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"],
+                                                    out["eta"], out["y_rel"])
+            if np.abs(YRb[r]).max() > clearance:
+                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {start:.3f} s")
+        if progress is not None and k % 500 == 0:
+            progress(min(k, n_steps), n_steps)
         return state["stop"] is None
 
     mbs.SetPreStepUserFunction(pre_step)
@@ -212,8 +215,33 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if ok is False and state["stop"] is None:
         status, message = "diverged", f"the solver failed at t = {mbs.systemData.GetTime():.3f} s"
     r = state["row"]
-    return Record(T[:r], Q[:r], QD[:r], QDD[:r], list(model.labels), load[:r], lateral[:r], xi[:r], eta[:r], y_rel[:r], status,
-                  message, wall, state.get("signal"))
+    T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r] for b in buffers)
+    return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"))
+
+
+#: Sign of Exudyn's constraint reactions during time integration relative to SolveStatic's: its
+#: dynamic solvers store the Lagrange multipliers with the opposite sign (measured at rest on a
+#: wheelset's bounce lock: -130345 N in SolveDynamic, +130345 N after SolveStatic)
+DYNAMIC_REACTION_SIGN = -1.0
+
+
+def constraint_wheel_loads(model, sign: float = 1.0) -> np.ndarray:
+    """(wheelsets, 2) [N], L then R: the vertical wheel-rail force that the rigid normal contact's
+    constraints carry at the current state (zeros with elastic contact, whose law gives it all). The
+    vertical force F [N] and the roll moment M [N*m] of the trolley joint that holds the wheelset's
+    bounce and roll (joint frame = track frame) are vertical forces at its contact points y = +-l0:
+    Q_L = F / 2 + M / (2 l0), Q_R = F / 2 - M / (2 l0). `sign`: 1 after
+    SolveStatic, DYNAMIC_REACTION_SIGN inside a time integration. With TrapezoidalIndex2 the
+    multipliers are those of the velocity-level constraints and drift (6 % after 0.05 s at rest):
+    generalized-alpha gives Q to 1e-9."""
+    out = np.zeros((len(model.description.wheelsets), 2))
+    locks = model.state.get("normal_locks", {})
+    for k, w in enumerate(model.description.wheelsets):
+        lock = locks.get(w.body, {})
+        F = model.mbs.GetObjectOutput(lock["z"], exu.OutputVariableType.ForceLocal)[2] if "z" in lock else 0.0
+        M = -model.mbs.GetObjectOutput(lock["roll"], exu.OutputVariableType.TorqueLocal)[0] if "roll" in lock else 0.0  # sign: tests (off-centre car body)
+        out[k] = sign * (0.5 * F + 0.5 * M / w.l0), sign * (0.5 * F - 0.5 * M / w.l0)
+    return out
 
 
 def leading_wheelset(model):
