@@ -3,16 +3,22 @@ creep (conicity contact, full physics: gravity, elastic contact, gyroscopic mome
 TB/T 3352 track, and the time to build, find the equilibrium, linearise and solve the eigenvalues;
 a 2 km run with a curve at 200 km/h (issue 15), against the same run on straight track.
 
-The step is 4 ms: validation/multibody_time_domain.md shows the kicked-run hunting eigenvalue within
-2.0e-3 of the linearisation at 4 ms (4.5e-4 at 2 ms, 1.7e-4 at 1 ms): enough for hunting and
-stability; ride accelerations up to 30 Hz need 1 ms. Goals: >= 10 x faster than real
-time (>= 5 x for the curve run); build + equilibrium + linearisation + eigenvalues < 0.5 s. `main()` returns rows
-(name, value, goal, detail) like benchmarks/run_all.py.
+The step is 4 ms. Its accuracy (validation/multibody_time_domain.md, docs/performance.md): the
+kicked-run hunting eigenvalue within 2.1e-3 of the linearisation (5.2e-4 at 2 ms, 8.2e-3 at 8 ms);
+in the forced response of this run, the rms of the wheelset, frame and car body lateral motions
+within 1e-3 of a 0.5 ms reference, the frame lateral acceleration 1.2 % low, but the wheel loads
+7 % and the lateral wheel forces 4 % high: enough for hunting, stability and lateral ride, not for
+wheel forces (1 ms: 0.3 %). Goals: >= 10 x faster than real time (>= 5 x for the curve run); build +
+equilibrium + linearisation + eigenvalues < 0.5 s. Run times are medians of `repeat` runs; the detail gives the
+factor on the process's CPU time too (the machine is shared: wall time includes waiting for a core)
+and Newton iterations per step. `main()` returns rows (name, value, goal, detail) like
+benchmarks/run_all.py.
 """
 
 from __future__ import annotations
 
 import os
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -53,17 +59,23 @@ def bench_linearisation(repeat: int = 5):
              f"type2 full physics, {len(model.labels)} coordinates, best of {repeat}")]
 
 
-def bench_run(repeat: int = 2):
+def bench_run(repeat: int = 3):
     sc = load_scenario(SCENARIO, ["track.irregularity=tbt3352", f"run.duration={DURATION}"])
-    best = None
+    wall, cpu = [], []
     for _ in range(repeat):
         model = kicked_model(sc, FULL, sc.run.speed)
         set_scenario_track(model, sc, DURATION)
+        start = time.process_time()
         rec = simulate(model, DURATION, STEP, 200.0)
-        best = rec if best is None or rec.wall_time < best.wall_time else best
-    return [("3-D model: real-time factor, linear creep [-]", best.real_time_factor, ">= 10",
+        cpu.append(time.process_time() - start)
+        wall.append(rec.wall_time)
+        it = model.mbs.sys["dynamicSolver"].it
+    w, c = statistics.median(wall), statistics.median(cpu)
+    return [("3-D model: real-time factor, linear creep [-]", DURATION / w, ">= 10",
              f"type2, configuration 3, 350 km/h, TB/T 3352, full physics, step {STEP * 1e3:g} ms, {DURATION:g} s simulated, "
-             f"wall {best.wall_time:.2f} s (best of {repeat}), status {best.status}, load {os.getloadavg()[0]:.1f}")]
+             f"wall {w:.2f} s (median of {repeat}; on CPU time {DURATION / c:.1f} x), "
+             f"{it.newtonStepsCount / max(1, it.currentStepIndex):.2f} Newton iterations per step, status {rec.status}, "
+             f"load {os.getloadavg()[0]:.1f}")]
 
 
 #: the curve case of issue 15: 2 km at 200 km/h with a 3000 m curve, 150 mm cant, on TB/T 3352 irregularity
