@@ -51,6 +51,14 @@ def with_changes(scenario: Scenario, **sections) -> Scenario:
     return dataclasses.replace(checked, title=scenario.title, source=scenario.source, text=scenario.text, yaw_damper_keys=given)
 
 
+def _paper_vehicle(scenario: Scenario, what: str) -> None:
+    """ScenarioError (key vehicle.file) for a scenario with a vehicle file: `what` is a model of the
+    paper's vehicle built from a parameter preset (cli.VEHICLE_FILE_COMMANDS lists what takes a file)."""
+    if scenario.vehicle_file:
+        raise ScenarioError(f"{scenario.vehicle_file!r} is not allowed with {what}, a model of the paper's vehicle built from a parameter "
+                            "preset (vehicle.preset); a vehicle file works with the 3-D model (vehicle_mbs.multibody)", scenario.source, "vehicle.file")
+
+
 def simulate(scenario: Scenario, duration: float | str | None = None, progress: bool = False):
     """Time integration of `scenario` (run.duration, or `duration` [s] or a string with units) as
     an ``xarray.Dataset`` in memory: the trace `vehicle-mbs run` writes (same writer, signals and
@@ -65,6 +73,7 @@ def simulate(scenario: Scenario, duration: float | str | None = None, progress: 
     from .runner import trace_attributes
     from .results.trace import TraceWriter
 
+    _paper_vehicle(scenario, "api.simulate (the lateral model)")
     if duration is not None:
         scenario = with_changes(scenario, run={"duration": duration})
     layout = build_layout(scenario.vehicle.params, scenario.yaw_damper.model)
@@ -86,6 +95,7 @@ def modes(scenario: Scenario, speed: float | None = None):
     from .linear.assembly import LinearModel
     from .linear.modes import compute_modes
 
+    _paper_vehicle(scenario, "api.modes (the eigen model)")
     st = scenario.stability
     return compute_modes(LinearModel.from_scenario(scenario), scenario.run.speed if speed is None else float(speed),
                          st.max_frequency, st.hunting)
@@ -97,5 +107,6 @@ def critical_speed(scenario: Scenario):
     from .linear.assembly import LinearModel
     from .linear.stability import critical_speed as search
 
+    _paper_vehicle(scenario, "api.critical_speed (the eigen model)")
     st = scenario.stability
     return search(LinearModel.from_scenario(scenario), st.speed_min, st.speed_max, st.max_frequency)

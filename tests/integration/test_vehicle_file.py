@@ -141,3 +141,14 @@ def test_profile_contact_takes_radius_and_nominal_wheel_load_from_the_file(tmp_p
     sc = load_scenario(str(_scenario_with_file(tmp_path, "v.toml")), ["wheel_rail.contact=profiles", "run.model=multibody"])
     with pytest.raises(ScenarioError, match="vehicle.file"):
         geometry_from_scenario(sc)
+
+
+def test_the_python_api_of_the_paper_models_refuses_a_vehicle_file(tmp_path):
+    import vehicle_mbs as vm
+    from vehicle_mbs.errors import ScenarioError
+
+    (tmp_path / "v.toml").write_text(dumps(description_of(load_scenario("type2"))))
+    sc = vm.load_scenario(str(_scenario_with_file(tmp_path, "v.toml")))
+    for call in (vm.modes, vm.critical_speed, vm.simulate):
+        with pytest.raises(ScenarioError, match="vehicle.file"):
+            call(sc)
