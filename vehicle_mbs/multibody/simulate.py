@@ -1,15 +1,17 @@
 """Time integration of the 3-D vehicle: track input, solver settings, recording, stop conditions.
 
-- Track input: the scenario's irregularity (vehicle_mbs.track) as a sampled track frame
-  (multibody.track: s = 0 at the leading wheelset's start position, faded in over the first
-  V * FADE_IN metres), read by every wheelset at its own distance (absolute coordinates: no delays
-  to compute). Alignment with its slope (the rails' heading), vertical level, cross level and gauge
-  deviation. Elastic normal contact feels all four (tests/integration/test_multibody_time_domain.py).
-  Rigid normal contact holds every wheelset's bounce and roll at the design track's: vertical
-  level, cross level and the wheelset drop of a gauge deviation are then not felt (no vertical or
-  roll motion, and Q keeps its static value); alignment acts, and a gauge deviation only through
-  the rolling radii in the longitudinal creepages (with the spin held at V/r0 a wider gauge brakes
-  every wheel: a defect, see docs/vehicle-description.md).
+- Track input: the scenario's design (track.sections or track.design: straights, clothoids,
+  curves, cant; vehicle_mbs.track.design) with its irregularity (vehicle_mbs.track) as a sampled
+  track frame (multibody.track: s = 0 at the leading wheelset's start position, the irregularity
+  faded in over the first V * FADE_IN metres), read by every wheelset and trolley at its own
+  distance (absolute coordinates: no delays to compute). Alignment with its slope (the
+  rails' heading), vertical level, cross level and gauge deviation. Elastic normal contact feels
+  all four (tests/integration/test_multibody_time_domain.py). Rigid normal contact holds every
+  wheelset's bounce and roll at the design track's: vertical level, cross level and the wheelset
+  drop of a gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static
+  value); alignment acts, and a gauge deviation only through the rolling radii in the longitudinal
+  creepages (with the spin held at V/r0 a wider gauge brakes every wheel: a defect, see
+  docs/vehicle-description.md).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
   rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
   builder.STROKE_MASS so that initial accelerations are consistent.
@@ -35,6 +37,7 @@ import numpy as np
 
 from ..integrators import INTEGRATORS
 from . import track
+from .builder import set_track
 
 SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTEGRATORS.items()}
 
@@ -70,17 +73,27 @@ class Record:
 
 
 def set_scenario_track(model, scenario, duration: float) -> None:
-    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: straight,
-    with the irregularity from s = -(wheelbase spread) - 10 m to V duration + 10 m (multibody.track)."""
+    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: its design
+    (track.sections or track.design; straight without) with the irregularity, from s = -(wheelbase
+    spread) - 10 m to V duration + 10 m (multibody.track)."""
     from ..track import from_scenario
+    from ..track.design import from_scenario as design_of
 
-    if scenario.track.irregularity == "none":
+    design = design_of(scenario.track)
+    if scenario.track.irregularity == "none" and design is None:
         return
-    irr = from_scenario(scenario)
+    irr = None if scenario.track.irregularity == "none" else from_scenario(scenario)
+    set_design_track(model, design, irr, duration)
+
+
+def set_design_track(model, design, irregularity, duration: float) -> None:
+    """Put `model` on `design` (vehicle_mbs.track.design.Design or None) with `irregularity` (or None)
+    for a run of `duration` [s], s = 0 at the leading wheelset's start."""
     lead = leading_wheelset(model)
     bodies = {b.name: b for b in model.description.bodies}
     spread = bodies[lead].cg[0] - min(bodies[w.body].cg[0] for w in model.description.wheelsets)
-    model.contact.set_track(track.straight(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0]))
+    table = track.laid(design, irregularity, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0])
+    set_track(model, table)
 
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
@@ -92,6 +105,11 @@ def settings(duration: float, step: float, spectral_radius: float = 0.9, relativ
     ti.endTime = ti.numberOfSteps * step
     ti.verboseMode = 0
     ti.newton.useModifiedNewton = True
+    # a new Jacobian after 3 modified iterations, not 8: in a curve the headings and the cant turn the
+    # bodies away from the configuration of the last Jacobian (R 3000 m, 150 mm, 200 km/h: 4.7 -> 3.5
+    # iterations per step, 27 % less CPU); the straight runs measured never need a fourth iteration
+    ti.newton.maxModifiedNewtonIterations = 3
+    ti.newton.maxModifiedNewtonRestartIterations = 3
     ti.newton.relativeTolerance = relative_tolerance
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
@@ -209,8 +227,9 @@ DYNAMIC_REACTION_SIGN = -1.0
 def constraint_wheel_loads(model, sign: float = 1.0) -> np.ndarray:
     """(wheelsets, 2) [N], L then R: the vertical wheel-rail force that the rigid normal contact's
     constraints carry at the current state (zeros with elastic contact, whose law gives it all). The
-    bounce lock's force F [N] and the roll lock's moment M [N*m] on the wheelset are vertical forces at
-    its contact points y = +-l0: Q_L = F / 2 + M / (2 l0), Q_R = F / 2 - M / (2 l0). `sign`: 1 after
+    vertical force F [N] and the roll moment M [N*m] of the trolley joint that holds the wheelset's
+    bounce and roll (joint frame = track frame) are vertical forces at its contact points y = +-l0:
+    Q_L = F / 2 + M / (2 l0), Q_R = F / 2 - M / (2 l0). `sign`: 1 after
     SolveStatic, DYNAMIC_REACTION_SIGN inside a time integration. With TrapezoidalIndex2 the
     multipliers are those of the velocity-level constraints and drift (6 % after 0.05 s at rest):
     generalized-alpha gives Q to 1e-9."""
@@ -218,8 +237,8 @@ def constraint_wheel_loads(model, sign: float = 1.0) -> np.ndarray:
     locks = model.state.get("normal_locks", {})
     for k, w in enumerate(model.description.wheelsets):
         lock = locks.get(w.body, {})
-        F = model.mbs.GetObjectOutput(lock["z"], exu.OutputVariableType.Force) if "z" in lock else 0.0
-        M = model.mbs.GetObjectOutput(lock["roll"], exu.OutputVariableType.Force) if "roll" in lock else 0.0
+        F = model.mbs.GetObjectOutput(lock["z"], exu.OutputVariableType.ForceLocal)[2] if "z" in lock else 0.0
+        M = -model.mbs.GetObjectOutput(lock["roll"], exu.OutputVariableType.TorqueLocal)[0] if "roll" in lock else 0.0  # sign: tests (off-centre car body)
         out[k] = sign * (0.5 * F + 0.5 * M / w.l0), sign * (0.5 * F - 0.5 * M / w.l0)
     return out
 
