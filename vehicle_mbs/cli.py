@@ -48,6 +48,7 @@ COMMANDS = {
 VEHICLE_FILE_COMMANDS = {
     "run": (lambda sc: sc.run.model == "multibody", " (with run.model = 'multibody')"),
     "crosscheck": (lambda sc: True, ""),
+    "curving": (lambda sc: True, ""),
     "vehicle": (lambda sc: True, " (export)"),
 }
 

@@ -152,3 +152,10 @@ def test_the_python_api_of_the_paper_models_refuses_a_vehicle_file(tmp_path):
     for call in (vm.modes, vm.critical_speed, vm.simulate):
         with pytest.raises(ScenarioError, match="vehicle.file"):
             call(sc)
+
+
+def test_curving_runs_the_hand_edited_file(tmp_path, capsys):
+    """`curving` builds the 3-D model, so it takes the vehicle file (cli.VEHICLE_FILE_COMMANDS)."""
+    assert main(["curving", EXAMPLE, "--radius", "3000 m", "--cant", "150 mm", "--speed", "200 km/h", "--json", "--no-progress",
+                 "--set", f"output.directory={tmp_path}"]) == 0
+    assert "Traceback" not in capsys.readouterr().err
