@@ -141,3 +141,21 @@ def test_profile_contact_takes_radius_and_nominal_wheel_load_from_the_file(tmp_p
     sc = load_scenario(str(_scenario_with_file(tmp_path, "v.toml")), ["wheel_rail.contact=profiles", "run.model=multibody"])
     with pytest.raises(ScenarioError, match="vehicle.file"):
         geometry_from_scenario(sc)
+
+
+def test_the_python_api_of_the_paper_models_refuses_a_vehicle_file(tmp_path):
+    import vehicle_mbs as vm
+    from vehicle_mbs.errors import ScenarioError
+
+    (tmp_path / "v.toml").write_text(dumps(description_of(load_scenario("type2"))))
+    sc = vm.load_scenario(str(_scenario_with_file(tmp_path, "v.toml")))
+    for call in (vm.modes, vm.critical_speed, vm.simulate):
+        with pytest.raises(ScenarioError, match="vehicle.file"):
+            call(sc)
+
+
+def test_curving_runs_the_hand_edited_file(tmp_path, capsys):
+    """`curving` builds the 3-D model, so it takes the vehicle file (cli.VEHICLE_FILE_COMMANDS)."""
+    assert main(["curving", EXAMPLE, "--radius", "3000 m", "--cant", "150 mm", "--speed", "200 km/h", "--json", "--no-progress",
+                 "--set", f"output.directory={tmp_path}"]) == 0
+    assert "Traceback" not in capsys.readouterr().err
