@@ -212,10 +212,6 @@ def test_gauge_widening_lowers_the_wheelsets_by_the_conicity_times_half_the_wide
         assert abs(widened.series(f"wheelset{k}.z")[-1] / drop - 1.0) < 0.02
 
 
-@pytest.mark.xfail(strict=True, reason="defect of the conicity contact (multibody/kernels.py): the wheelset's spin is fixed at "
-                   "V/r0, so the smaller rolling radii of a wider gauge leave a longitudinal creepage lambda dg / (2 r0) = 1.3e-3 "
-                   "on every wheel: 104 kN of braking on the vehicle, the car body pitched by 2.6 mrad and the frames moved by "
-                   "-5.4 / +4.1 mm vertically")
 def test_gauge_widening_leaves_no_net_longitudinal_creepage(widened):
     """A free-rolling wheelset adapts its spin to its rolling radii: the mean of the two wheels'
     longitudinal creepages stays zero (it is lambda dg / (2 r0) = 1.3e-3 with the spin held at V/r0)."""

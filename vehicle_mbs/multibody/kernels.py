@@ -323,7 +323,9 @@ def conicity_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, r0, l0, f_xi, 
         _to_track(Rt, ax, d)
         roll = math.asin(max(-1.0, min(1.0, d[2])))  # the axle's roll relative to the rail plane
         c, sn = math.cos(roll), math.sin(roll)
-        Omega = V / r0[k]
+        # the wheelset spins at the pure rolling of its mean radius, which a gauge deviation changes
+        # (a free spin settles there; held at V / r0, a wider gauge would brake every wheel)
+        Omega = V / (r0[k] - conicity * 0.5 * gauge)
         for i in range(3):
             wt[i] = w[i] + Omega * R[i, 1]
             M[i] = 0.0

@@ -10,8 +10,7 @@
   wheelset's bounce and roll at the design track's: vertical level, cross level and the wheelset
   drop of a gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static
   value); alignment acts, and a gauge deviation only through the rolling radii in the longitudinal
-  creepages (with the spin held at V/r0 a wider gauge brakes every wheel: a defect, see
-  docs/vehicle-description.md).
+  creepages (the conicity contact's spin follows the mean radius: no net braking).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
   rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
   builder.STROKE_MASS so that initial accelerations are consistent.
