@@ -17,10 +17,12 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
+import numpy as np
+
 from .analysis.summary import SIGNALS, summarise
 from .layout import build_layout
 from .mbs.integrate import Signals, StopRun, simulate
-from .results.trace import TraceWriter, read_trace
+from .results.trace import Trace, TraceWriter, read_trace
 
 PACKAGES = ("vehicle_mbs", "exudyn", "numpy", "scipy", "h5py", "h5netcdf", "pint")
 
@@ -79,10 +81,34 @@ def linear_hunting_frequency(scenario) -> float | None:
     return None if modes.hunting is None else float(modes.frequency_hz[modes.hunting])
 
 
-def summarise_run(trace, scenario, status: str) -> dict:
-    """analysis.summary.summarise with the scenario's speed, bogie mass and linear hunting frequency."""
+def summarise_run(trace, scenario, status: str, acceptance=None) -> dict:
+    """analysis.summary.summarise with the scenario's speed, bogie mass and linear hunting frequency
+    (and the acceptance quantities if `acceptance`, an analysis.acceptance_run.AcceptanceInputs)."""
+    return summarise(trace, scenario.run.speed, bogie_mass(scenario), status, linear_hunting_frequency(scenario), acceptance)
+
+
+def bogie_mass(scenario) -> float:
+    """Mass of one bogie [kg]: frame, two wheelsets, two motors."""
     p = scenario.vehicle.params
-    return summarise(trace, scenario.run.speed, p.m_f + 2 * (p.m_w + p.m_m), status, linear_hunting_frequency(scenario))
+    return p.m_f + 2 * (p.m_w + p.m_m)
+
+
+def acceptance_inputs(scenario, static_wheel_load):
+    """The limits' inputs of a 3-D run: the flange angle of the scenario's wheel profile
+    (acceptance.flange_angle), the friction wheel_rail.friction, the static wheel loads [N] (per
+    wheel, w1L, w1R, ...; None if the model does not resolve them) and the bogie mass."""
+    from .analysis.acceptance import flange_angle
+    from .analysis.acceptance_run import AcceptanceInputs
+    from .contact.profiles import wheel_profile
+
+    Q0 = np.asarray(static_wheel_load, dtype=float).ravel()
+    if not np.all(np.isfinite(Q0)):
+        return None
+    wr = scenario.wheel_rail
+    prof = wheel_profile(wr.wheel_profile)
+    source = f"wheel profile {prof.name}" + (" (the conicity contact has no flange: the limit of the profile's flange)"
+                                               if wr.contact == "conicity" else "")
+    return AcceptanceInputs(flange_angle(prof.y, prof.z), source, wr.friction, tuple(Q0), bogie_mass(scenario))
 
 
 #: rows written to the trace per block by a 3-D run
@@ -90,8 +116,10 @@ BLOCK = 2000
 
 
 def _multibody_run(scenario, path, attrs, progress):
-    """The 3-D vehicle (full physics, conicity contact) over the scenario's run, written to `path`:
-    (writer, status, message, result with wall_time and real_time_factor, signal number or None)."""
+    """The 3-D vehicle (full physics, conicity contact) over the scenario's run, written to `path`
+    with the acceptance quantities and the summary (root attribute `summary`, JSON): (writer,
+    status, message, result with wall_time and real_time_factor, signal number or None, summary)."""
+    from .analysis.acceptance_run import trace_signals, trace_spec
     from .multibody import signals as signals_3d
     from .multibody.builder import FULL, STROKE_MASS
     from .multibody.crosscheck import build_scenario
@@ -99,6 +127,7 @@ def _multibody_run(scenario, path, attrs, progress):
 
     p, wr, run = scenario.vehicle.params, scenario.wheel_rail, scenario.run
     model = build_scenario(scenario, FULL, stroke_mass=STROKE_MASS)
+    static_load = signals_3d.static_wheel_loads(model)  # on the design track, before the irregularity is set
     set_scenario_track(model, scenario, run.duration)
     bar = None
     if progress:
@@ -112,17 +141,28 @@ def _multibody_run(scenario, path, attrs, progress):
         if bar is not None:
             bar.close()
     spec, dims = signals_3d.spec(model)
-    writer = TraceWriter(path, model.labels, (), spec, {**attrs, "model": "multibody (3-D, full physics)"}, dims=dims, speed=run.speed)
+    sig = signals_3d.compute(model, rec, slice(None), p.h_floor)
+    acceptance = acceptance_inputs(scenario, static_load) if "wheel_load" in sig else None
+    if acceptance is not None and len(rec.time) > 1:
+        new, extra = trace_spec(acceptance)
+        spec = {**{k: (*v, extra[k]) if k in extra else v for k, v in spec.items()}, **new}
+        sig.update(trace_signals(sig, run.sample_rate, run.speed, acceptance))
+    else:
+        acceptance = None
+    trace = Trace(rec.time, rec.q, rec.qd, list(model.labels), [], None, signals=sig, coords=dims)
+    summary = summarise_run(trace, scenario, rec.status, acceptance) if len(rec.time) else None
+    writer = TraceWriter(path, model.labels, (), spec, {**attrs, "model": "multibody (3-D, full physics)", "summary": summary}, dims=dims,
+                         speed=run.speed)
     try:
         with writer:
             for i in range(0, len(rec.time), BLOCK):
                 sl = slice(i, i + BLOCK)
-                writer.append(rec.time[sl], rec.q[sl], rec.qd[sl], **signals_3d.compute(model, rec, sl, p.h_floor))
+                writer.append(rec.time[sl], rec.q[sl], rec.qd[sl], **{k: v[sl] for k, v in sig.items()})
             if rec.status != "complete":
                 raise StopRun(rec.status, rec.message, rec)  # the writer records the status
     except StopRun:
         pass
-    return writer, rec.status, rec.message, rec, rec.signal
+    return writer, rec.status, rec.message, rec, rec.signal, summary
 
 
 def run_to_file(scenario, path, progress: bool = True, excitation_end: float | None = None) -> dict:
@@ -141,8 +181,9 @@ def run_to_file(scenario, path, progress: bool = True, excitation_end: float | N
     if scenario.run.model == "multibody":
         if excitation_end is not None:
             raise ValueError("excitation_end is not available with run.model = 'multibody'")
-        writer, status, message, result, signum = _multibody_run(scenario, path, attrs, progress)
+        writer, status, message, result, signum, summary = _multibody_run(scenario, path, attrs, progress)
     else:
+        summary = None
         layout = build_layout(scenario.vehicle.params, scenario.yaw_damper.model)
         spec, dims = Signals.for_layout(layout, scenario.vehicle.params)
         status, message, result, signum = "complete", "", None, None
@@ -155,7 +196,7 @@ def run_to_file(scenario, path, progress: bool = True, excitation_end: float | N
     if writer.written is None:
         summary = {"simulated_time_s": 0.0, "distance_m": 0.0, "speed_kmh": scenario.run.speed * 3.6, "partial": True,
                    "not_assessed": {"all": {"reason": "stopped before the first sample; the existing file was kept"}}, "notes": []}
-    else:
+    elif summary is None:
         summary = summarise_run(read_trace(path, SIGNALS, states=False), scenario, status)
     summary.update({"file": None if writer.written is None else str(path), "status": status, "message": message,
                     "signal": signum, "removed_stale": writer.removed_stale})

@@ -11,7 +11,10 @@ Figures (skipping the first SETTLE seconds, the start transient):
   [m], frequency [Hz], growth rate [1/s]); on a record shorter than SETTLE + HUNTING_MIN the
   whole record is used (marked in `notes`);
 - maxima over the whole record (wheelset lateral displacement [m], car body acceleration [m/s^2],
-  yaw damper force [N]).
+  yaw damper force [N]);
+- with per-wheel forces (a 3-D run) the acceptance quantities after SETTLE (analysis.acceptance_run):
+  Y/Q and SumY on 2 m means (need 2 m), wheel unloading, section values (need 1.5 s), stability
+  above each wheelset (needs 100 m), N_MV (needs one 5 s block).
 
 A figure the record cannot support is not computed: it is listed in ``not_assessed`` with the
 reason ("needs 100 m, has 62 m"). A run that did not complete (status 'interrupted', 'diverged')
@@ -23,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .acceptance_run import summarise_acceptance
 from .hunting import analyse_hunting
 from .ride import sperling_time_domain
 from .stability_criteria import assess_bogie_stability
@@ -48,11 +52,13 @@ def not_assessed(needs: float, has: float, unit: str, what: str = "") -> dict:
     return {"needs": float(needs), "has": float(max(has, 0.0)), "unit": unit, "reason": reason}
 
 
-def summarise(trace, speed: float, bogie_mass: float, status: str = "complete", hunting_frequency: float | None = None) -> dict:
+def summarise(trace, speed: float, bogie_mass: float, status: str = "complete", hunting_frequency: float | None = None,
+              acceptance=None) -> dict:
     """Ride, stability and hunting figures of `trace` (a results.trace.Trace) of a run at `speed`
     [m/s] with bogies of `bogie_mass` [kg] (frame, wheelsets, motors), see the module docstring.
     hunting_frequency [Hz]: f0 of the EN 14363 band-pass (None: the spectrum peak). SI units,
-    W dimensionless."""
+    W dimensionless. With `acceptance` (acceptance_run.AcceptanceInputs) and a trace of per-wheel
+    forces, also the acceptance quantities (key 'acceptance', acceptance_run.summarise_acceptance)."""
     t = np.asarray(trace["time"])
     duration = float(t[-1]) if len(t) else 0.0
     out = {"simulated_time_s": duration, "distance_m": duration * speed, "speed_kmh": speed * 3.6,
@@ -110,4 +116,8 @@ def summarise(trace, speed: float, bogie_mass: float, status: str = "complete", 
                               "amplitude_m": h.amplitude}
     if "yaw_damper_force" in sig:
         out["yaw_damper_force_max_N"] = float(np.abs(sig["yaw_damper_force"]).max())
+    if acceptance is not None and "wheel_load" in sig:
+        figures, missing = summarise_acceptance(sig, fs, speed, acceptance, use, trace.coords, out["partial"], hunting_frequency, after_what)
+        out["acceptance"] = figures
+        out["not_assessed"].update(missing)
     return out

@@ -134,8 +134,66 @@ def render(s: dict) -> str:
         else:
             state = "no limit cycle" + (" (partial record)" if s["partial"] else "")
         lines.append(f"  hunting         {state}; max wheelset lateral {s['wheelset_y_max_m'] * 1e3:.2f} mm")
+    lines += render_acceptance(s)
     for note in s.get("notes", []):
         lines.append(f"  note            {note}")
     if "plot" in s:
         lines.append(f"  plot            {s['plot']}")
     return "\n".join(lines)
+
+
+#: Acceptance figures of a 3-D run in the order printed, with their row titles.
+ACCEPTANCE_ROWS = (("y_over_q", "Y/Q (2 m)"), ("sum_y", "SumY (2 m)"), ("wheel_unloading", "dQ/Q"), ("section_values", "section values"),
+                   ("stability", "stability"), ("ride_nmv", "N_MV"))
+
+
+def _largest(values: dict) -> tuple[str, float]:
+    label = max(values, key=lambda k: abs(values[k]) if values[k] == values[k] else -1.0)
+    return label, values[label]
+
+
+def render_acceptance(s: dict) -> list[str]:
+    """Lines of the acceptance figures (analysis.acceptance_run) with their limits and PASS /
+    EXCEEDED, or why a figure was not assessed; nothing for a run without them."""
+    acc, missing = s.get("acceptance"), s.get("not_assessed", {})
+    if acc is None:
+        return []
+    lines = []
+    for name, title in ACCEPTANCE_ROWS:
+        head = f"  {title:<16}"
+        if name in missing:
+            lines.append(head + "not assessed: " + missing[name]["reason"])
+            continue
+        f = acc.get(name)
+        if f is None:
+            continue
+        if name == "y_over_q":
+            w, v = _largest(f["values"])
+            par = f["parameters"]
+            text = (f"max {v:.3f} ({w}) vs Nadal {f['limit']:.3f} = (tan g - mu)/(1 + mu tan g), g {par['flange_angle_deg']:.1f} deg, "
+                    f"mu {par['friction']:.2f}; {f['verdict']}")
+        elif name == "sum_y":
+            a, v = _largest(f["values"])
+            text = (f"max {v / 1e3:.2f} kN (axle {a}) vs {f['limit_N'][a] / 1e3:.2f} kN = {f['parameters']['alpha']:g} (10 kN + 2 Q0/3); "
+                    f"{f['verdict']}")
+        elif name == "wheel_unloading":
+            w, v = _largest(f["values"])
+            text = f"max {v:.3f} ({w}) vs {f['limit']:g} (twist-test limit); {f['verdict']}"
+        elif name == "section_values":
+            parts = []
+            for q in ("Y", "Q", "SumY"):
+                k, qs = _largest(f[q]["quasi_static"])
+                lo, hi = f[q]["lower"][k], f[q]["upper"][k]
+                parts.append(f"{q} {qs / 1e3:.1f} kN ({k}; 0.15/99.85 %: {lo / 1e3:.1f}/{hi / 1e3:.1f})")
+            text = "quasi-static " + ", ".join(parts)
+        elif name == "stability":
+            w, v = _largest(f["values"])
+            text = (f"max rms {v:.2f} m/s^2 ({w}) at {f['parameters']['f0_hz'][w]:.1f} +- 2 Hz vs {f['limit']:.2f} = (12 - m_b/5)/2; "
+                    f"{f['verdict']}")
+        else:
+            pts = f["points"]
+            text = ", ".join(f"{k} {r['n_mv']:.2f} ({r['class']})" for k, r in pts.items())
+            blocks = next(iter(pts.values()))["n_blocks"]
+            text += f" from {blocks} block{'s' if blocks != 1 else ''} of 5 s (EN 12299 asks 60); Sperling above"
+        lines.append(head + text)
+    return lines

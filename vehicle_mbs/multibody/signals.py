@@ -2,13 +2,17 @@
 accelerations; SI units. The names follow the lateral model's trace where the quantity is the same.
 
 - carbody_acc_front / rear [m/s^2]: lateral acceleration of the car body floor (height `floor`
-  above top of rail) above the front / rear frame's centre;
+  above top of rail) above the front / rear frame's centre; carbody_acc_longitudinal / _vertical
+  [m/s^2] (floor: front, rear): the other two components at the same points (EN 12299 ride
+  comfort); all in the track frame (on straight track the global x, y, z), without gravity;
 - frame_acc [m/s^2] (bogie): lateral acceleration of each frame's centre of gravity;
+  frame_acc_above_wheelset [m/s^2] (wheelset): lateral acceleration of the frame point above each
+  wheelset's centre (at the frame's height; the frame is the one nearest in x), EN 14363 stability;
 - wheelset_y_rel [m] (wheelset): lateral displacement relative to the track centre line;
 - wheel_load Q [N], wheel_lateral_force Y [N] (wheel: w1L, w1R, ...): vertical and lateral contact
   force on each wheel (track frame, Y positive to the left; with rigid normal contact Q is not
   recorded: the constraints carry it), creepage_longitudinal / _lateral [-] per wheel;
-- axle_lateral_force [N] (wheelset): the sum of Y over the axle (the track shift force);
+- axle_lateral_force [N] (axle: 1, 2, ...): the sum of Y over the axle (the track shift force SumY);
 - yaw_damper_stroke [m] (yawdamper): elongation, frame point minus car body point along the axis;
   yaw_damper_force [N]: the series spring force (tension positive; not for the pure-damping model);
 - track_alignment, track_cross_level, track_gauge [m]: the track input at the leading wheelset.
@@ -33,13 +37,17 @@ def spec(model) -> tuple[dict, dict]:
     if any(b.role == "carbody" and b.free for b in d.bodies) and frames:
         out["carbody_acc_front"] = ((), "m/s^2", "car body floor lateral acceleration above the front bogie centre")
         out["carbody_acc_rear"] = ((), "m/s^2", "car body floor lateral acceleration above the rear bogie centre")
+        out["carbody_acc_longitudinal"] = (("floor",), "m/s^2", "car body floor longitudinal acceleration above the bogie centres")
+        out["carbody_acc_vertical"] = (("floor",), "m/s^2", "car body floor vertical acceleration above the bogie centres (gravity excluded)")
     if frames:
         out["frame_acc"] = (("bogie",), "m/s^2", "bogie frame lateral acceleration at its centre of gravity")
+    if frames and wheelsets:
+        out["frame_acc_above_wheelset"] = (("wheelset",), "m/s^2", "bogie frame lateral acceleration above the wheelset centre")
     if wheelsets:
         out["wheelset_y_rel"] = (("wheelset",), "m", "wheelset lateral displacement relative to the track centre line")
         out["wheel_load"] = (("wheel",), "N", "vertical wheel-rail force on the wheel (wheel load Q)")
         out["wheel_lateral_force"] = (("wheel",), "N", "lateral wheel-rail force on the wheel (Y, track frame, positive to the left)")
-        out["axle_lateral_force"] = (("wheelset",), "N", "sum of the lateral wheel-rail forces of the axle")
+        out["axle_lateral_force"] = (("axle",), "N", "sum of the lateral wheel-rail forces of the axle")
         out["creepage_longitudinal"] = (("wheel",), "1", "longitudinal creepage")
         out["creepage_lateral"] = (("wheel",), "1", "lateral creepage")
         out["track_alignment"] = ((), "m", "lateral alignment of the track at the leading wheelset")
@@ -49,7 +57,9 @@ def spec(model) -> tuple[dict, dict]:
         out["yaw_damper_stroke"] = (("yawdamper",), "m", "yaw damper stroke, frame point minus car body point (along its axis)")
         if all(e.params["model"] != "pure-damping" for e in d.elements if e.kind == "yaw_damper"):
             out["yaw_damper_force"] = (("yawdamper",), "N", "yaw damper force (series spring), tension positive")
-    dims = {"bogie": frames, "wheelset": wheelsets, "wheel": wheels, "yawdamper": dampers}
+    floors = ["front", "rear"] if "carbody_acc_front" in out else []
+    dims = {"bogie": frames, "wheelset": wheelsets, "axle": list(range(1, len(wheelsets) + 1)), "wheel": wheels, "yawdamper": dampers,
+            "floor": floors}
     return out, {k: v for k, v in dims.items() if v}
 
 
@@ -65,17 +75,20 @@ def compute(model, record, rows: slice, floor: float) -> dict:
     frames = [b.name for b in d.bodies if b.role == "frame"]
     if "carbody_acc_front" in names:
         car = next(b for b in d.bodies if b.role == "carbody")
-        cols = [ix[f"{car.name}.{c}"] for c in ("x", "y", "z", "phi", "theta", "psi")]
-        n = len(t)
-        st = BodyState(q[:, cols], qd[:, cols], np.tile(car.cg, (n, 1)))
-        alpha = np.einsum("kij,kj->ki", st.G, qdd[:, cols[3:]]) + st.alpha_conv
         xs = sorted((bodies[f].cg[0] for f in frames), reverse=True)
-        for name, x in (("carbody_acc_front", xs[0]), ("carbody_acc_rear", xs[-1])):
-            r = np.einsum("kij,j->ki", st.R, np.array([x - car.cg[0], 0.0, floor - car.cg[2]]))
-            a = qdd[:, cols[:3]] + np.cross(alpha, r) + np.cross(st.omega, np.cross(st.omega, r))
-            out[name] = a[:, 1]
+        a = [point_acceleration(ix, car, (x, 0.0, floor), q, qd, qdd) for x in (xs[0], xs[-1])]
+        out["carbody_acc_front"], out["carbody_acc_rear"] = a[0][:, 1], a[1][:, 1]
+        out["carbody_acc_longitudinal"] = np.stack([v[:, 0] for v in a], axis=1)
+        out["carbody_acc_vertical"] = np.stack([v[:, 2] for v in a], axis=1)
     if frames:
         out["frame_acc"] = np.stack([qdd[:, ix[f"{f}.y"]] for f in frames], axis=1)
+    if "frame_acc_above_wheelset" in names:
+        above = []
+        for w in d.wheelsets:
+            x = bodies[w.body].cg[0]
+            frame = bodies[min(frames, key=lambda f: abs(bodies[f].cg[0] - x))]
+            above.append(point_acceleration(ix, frame, (x, frame.cg[1], frame.cg[2]), q, qd, qdd)[:, 1])
+        out["frame_acc_above_wheelset"] = np.stack(above, axis=1)
     contact = model.contact
     if contact is not None and d.wheelsets:
         Y = record.wheel_lateral_force[rows].reshape(len(t), -1)
@@ -105,4 +118,29 @@ def compute(model, record, rows: slice, floor: float) -> dict:
         if "yaw_damper_force" in names:
             out["yaw_damper_force"] = forces
     return out
+
+
+def point_acceleration(index: dict, body, point, q, qd, qdd) -> np.ndarray:
+    """Acceleration (samples, 3) [m/s^2] of the material point of `body` (a description body) at
+    `point` (x, y, z) [m] of the reference configuration, from its node's coordinates, rates and
+    accelerations (samples, all coordinates; `index` label -> column): a + alpha x r + omega x (omega x r)."""
+    cols = [index[f"{body.name}.{c}"] for c in ("x", "y", "z", "phi", "theta", "psi")]
+    st = BodyState(q[:, cols], qd[:, cols], np.tile(body.cg, (len(q), 1)))
+    alpha = np.einsum("kij,kj->ki", st.G, qdd[:, cols[3:]]) + st.alpha_conv
+    r = np.einsum("kij,j->ki", st.R, np.subtract(point, body.cg))
+    return qdd[:, cols[:3]] + np.cross(alpha, r) + np.cross(st.omega, np.cross(st.omega, r))
+
+
+def static_wheel_loads(model) -> np.ndarray:
+    """Static wheel load Q0 [N] of each wheel (wheelsets x 2, L then R): the vertical contact force
+    at the static equilibrium (builder levelling and static solve), running at the model's speed
+    without excitation. With rigid normal contact the constraints carry the load: NaN."""
+    k = len(model.description.wheelsets)
+    if model.contact is None or model.physics.normal == "rigid":
+        return np.full((k, 2), np.nan)
+    cols = model.state["contact_columns"]
+    q = np.asarray(model.state["equilibrium"])
+    qd = np.zeros_like(q)
+    qd[[model.index[f"{b.name}.x"] for b in model.description.bodies]] = model.speed
+    return model.contact.evaluate(0.0, q[cols], qd[cols])["Qz"]
 

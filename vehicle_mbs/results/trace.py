@@ -10,7 +10,7 @@ Layout of a trace file (``xarray.open_dataset(path, engine="h5netcdf")`` opens i
   V t, an auxiliary coordinate of every time-dependent variable (CF ``coordinates`` attribute);
 - ``q`` [m or rad] and ``qdot`` [m/s or rad/s], (time, dof), with the unit of each column in the
   attribute ``units_per_dof``; ``u`` (time, internal) [m] if there are internal states;
-- every declared signal ``{name: (dims, units, long_name)}``; ``dims`` lists the dimensions after
+- every declared signal ``{name: (dims, units, long_name[, attrs])}``; ``dims`` lists the dimensions after
   ``time`` (a leading ``"time"`` may be given or left out): ``("wheelset",)``, ``()``;
 - root attributes: ``Conventions`` (CF-1.8), those given at open (dicts and lists of non-strings
   stored as JSON text; e.g. ``history``), plus ``trace_format``, ``created_utc``, ``n_rows``,
@@ -162,8 +162,9 @@ class TraceWriter:
     path: final file name (``.nc`` or ``.h5``); parent folders are created.
     dof_labels: DOF labels, e.g. ``layout.dofs``; units from the suffix (see :data:`UNIT_OF_SUFFIX`).
     internal_labels: labels of the first-order internal states (``layout.internal``), may be empty.
-    signals: ``{name: (dims, units, long_name)}``, ``dims`` the dimensions after ``time`` (with or
-        without a leading ``"time"``), e.g. ``{"creep_force_y": (("wheelset",), "N", "lateral creep force")}``.
+    signals: ``{name: (dims, units, long_name[, attrs])}``, ``dims`` the dimensions after ``time`` (with or
+        without a leading ``"time"``), e.g. ``{"creep_force_y": (("wheelset",), "N", "lateral creep force")}``;
+        ``attrs`` further attributes of the variable (a limit's formula and parameters), stored like root attributes.
     attrs: root attributes (scenario text, parameters, package versions, seed, ...).
     chunk_rows: rows per HDF5 chunk and per write.
     dims: sizes or labels of the extra dimensions signals use: ``{"wheelset": [1, 2, 3, 4]}``,
@@ -234,9 +235,11 @@ class TraceWriter:
             if name in _RESERVED or name in self._extra_dims:
                 raise ValueError(f"signal name {name!r} is reserved")
             try:
-                sdims, units, long_name = spec
+                sdims, units, long_name, *extra = spec
             except (TypeError, ValueError):
-                raise ValueError(f"signal {name!r}: expected (dims, units, long_name), got {spec!r}") from None
+                extra = [None, None]
+            if len(extra) > 1 or (extra and not isinstance(extra[0], Mapping)):
+                raise ValueError(f"signal {name!r}: expected (dims, units, long_name[, attrs]), got {spec!r}")
             sdims = (sdims,) if isinstance(sdims, str) else tuple(sdims)
             if not sdims or sdims[0] != "time":
                 sdims = ("time",) + sdims
@@ -245,7 +248,7 @@ class TraceWriter:
             for d in sdims[1:]:
                 if d not in known:
                     raise ValueError(f"signal {name!r}: dimension {d!r} not declared (dims= at open)")
-            out[name] = (sdims, tuple(known[d] for d in sdims[1:]), str(units), str(long_name))
+            out[name] = (sdims, tuple(known[d] for d in sdims[1:]), str(units), str(long_name), dict(extra[0]) if extra else {})
         return out
 
     # -- context -----------------------------------------------------------------------------------
@@ -332,8 +335,8 @@ class TraceWriter:
                     "first-order internal states",
                     attrs={"units_per_internal": self._internal_units},
                 )
-            for name, (sdims, shape, units, long_name) in self._signals.items():
-                self._data_variable(name, sdims, shape, units, long_name)
+            for name, (sdims, shape, units, long_name, extra) in self._signals.items():
+                self._data_variable(name, sdims, shape, units, long_name, {k: _attr_value(v) for k, v in extra.items()})
 
             attrs = {
                 "Conventions": CONVENTIONS,
