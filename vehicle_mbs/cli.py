@@ -37,6 +37,7 @@ COMMANDS = {
     "ride": ("ride", "frequency-domain Sperling index of the car body floor, front and rear (pseudo-excitation, paper eq 17)"),
     "optimise": ("optimise", "NSGA-II of the yaw damper on paper eq 18 (Wy_low, Wy_high, zeta_low), four cases of section 4.2"),
     "vehicle": ("vehicle", "the scenario's vehicle as a description file (bodies, force elements, wheelsets): vehicle export"),
+    "sweep": ("sweep", "acceptance runs of the 3-D vehicle over a grid of scenario values (speed x section x seed ...) into one netCDF dataset"),
     "bifurcation": ("bifurcation", "nonlinear critical speed (speed ramp-down from hunting) and bifurcation diagram on real profiles"),
 }
 

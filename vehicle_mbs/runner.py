@@ -14,6 +14,7 @@ import datetime
 import json
 import shlex
 import sys
+from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
@@ -115,10 +116,23 @@ def acceptance_inputs(scenario, static_wheel_load):
 BLOCK = 2000
 
 
-def _multibody_run(scenario, path, attrs, progress):
-    """The 3-D vehicle (full physics, conicity contact) over the scenario's run, written to `path`
-    with the acceptance quantities and the summary (root attribute `summary`, JSON): (writer,
-    status, message, result with wall_time and real_time_factor, signal number or None, summary)."""
+@dataclass
+class MultibodyRun:
+    """A 3-D run in memory: the simulate.Record, the trace signals {name: array} with their spec
+    {name: (dims, units, long_name[, attrs])} and dimension labels, the coordinate labels, and the
+    summary (None before the first sample)."""
+
+    record: object
+    signals: dict
+    spec: dict
+    dims: dict
+    labels: list
+    summary: dict | None
+
+
+def multibody_run(scenario, progress: bool = False) -> MultibodyRun:
+    """The 3-D vehicle (full physics, conicity contact) over the scenario's run, with its signals,
+    the acceptance quantities (analysis.acceptance_run) and the summary."""
     from .analysis.acceptance_run import trace_signals, trace_spec
     from .multibody import signals as signals_3d
     from .multibody.builder import FULL, STROKE_MASS
@@ -146,23 +160,31 @@ def _multibody_run(scenario, path, attrs, progress):
     if acceptance is not None and len(rec.time) > 1:
         new, extra = trace_spec(acceptance)
         spec = {**{k: (*v, extra[k]) if k in extra else v for k, v in spec.items()}, **new}
-        sig.update(trace_signals(sig, run.sample_rate, run.speed, acceptance))
+        sig.update(trace_signals(sig, 1.0 / (rec.time[1] - rec.time[0]), run.speed, acceptance))  # the recorded rate (the step may not divide 1/sample_rate)
     else:
         acceptance = None
     trace = Trace(rec.time, rec.q, rec.qd, list(model.labels), [], None, signals=sig, coords=dims)
     summary = summarise_run(trace, scenario, rec.status, acceptance) if len(rec.time) else None
-    writer = TraceWriter(path, model.labels, (), spec, {**attrs, "model": "multibody (3-D, full physics)", "summary": summary}, dims=dims,
-                         speed=run.speed)
+    return MultibodyRun(rec, sig, spec, dims, list(model.labels), summary)
+
+
+def _multibody_run(scenario, path, attrs, progress):
+    """multibody_run written to `path`, the summary in the root attribute `summary` (JSON):
+    (writer, status, message, result with wall_time and real_time_factor, signal number or None, summary)."""
+    r = multibody_run(scenario, progress)
+    rec = r.record
+    writer = TraceWriter(path, r.labels, (), r.spec, {**attrs, "model": "multibody (3-D, full physics)", "summary": r.summary}, dims=r.dims,
+                         speed=scenario.run.speed)
     try:
         with writer:
             for i in range(0, len(rec.time), BLOCK):
                 sl = slice(i, i + BLOCK)
-                writer.append(rec.time[sl], rec.q[sl], rec.qd[sl], **{k: v[sl] for k, v in sig.items()})
+                writer.append(rec.time[sl], rec.q[sl], rec.qd[sl], **{k: v[sl] for k, v in r.signals.items()})
             if rec.status != "complete":
                 raise StopRun(rec.status, rec.message, rec)  # the writer records the status
     except StopRun:
         pass
-    return writer, rec.status, rec.message, rec, rec.signal, summary
+    return writer, rec.status, rec.message, rec, rec.signal, r.summary
 
 
 def run_to_file(scenario, path, progress: bool = True, excitation_end: float | None = None) -> dict:

@@ -10,6 +10,10 @@ time-domain runs.
   scheduler reschedules the tasks of a worker that is lost (up to its `allowed-failures`, 3 by
   default), so a worker killed mid-sweep loses no result (tests/integration/test_sweep.py).
 
+`TaskRunner.as_completed(fn, tasks)` yields each result as its task ends (one task per unit of
+work), for long tasks whose results are saved as they come (the acceptance sweep); on a local pool
+a dead worker breaks the pool, which is restarted with the unfinished tasks (LOCAL_RETRIES each).
+
 Pool workers never outlive their parent: each one asks the kernel for SIGKILL when its parent dies
 (Linux prctl PR_SET_PDEATHSIG; elsewhere a thread watches the parent pid), ignores Ctrl-C (the
 parent handles it) and is killed when the runner closes on an exception (Ctrl-C, SIGTERM), so a
@@ -39,6 +43,8 @@ from .errors import ScenarioError
 CHUNKS_PER_WORKER = 4
 
 
+#: Times a task may lose its local pool worker before `TaskRunner.as_completed` gives up.
+LOCAL_RETRIES = 3
 #: Seconds between two looks at the parent pid where prctl is not available.
 PARENT_POLL = 1.0
 
@@ -63,6 +69,10 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, daemon=True).start()
+
+
+def _new_pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent, initargs=(os.getpid(),))
 
 
 def _run_chunk(fn, chunk):
@@ -97,7 +107,7 @@ class TaskRunner:
         else:
             self.workers = workers or os.cpu_count() or 1
             if self.workers > 1:
-                self._pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_die_with_parent, initargs=(os.getpid(),))
+                self._pool = _new_pool(self.workers)
 
     def map(self, fn, tasks, progress: bool = True, desc: str = "tasks", chunks: int | None = None) -> list:
         """[fn(t) for t in tasks] in task order; `chunks` units of work (default CHUNKS_PER_WORKER
@@ -133,6 +143,47 @@ class TaskRunner:
             if bar is not None:
                 bar.update(len(results[-1]))
         return results
+
+    def as_completed(self, fn, tasks, retries: int = LOCAL_RETRIES):
+        """Yield (i, fn(tasks[i])) as each task finishes, in any order, one task per unit of work
+        (for long tasks whose results are kept as they come). A local pool whose worker dies
+        (BrokenProcessPool) is restarted and the unfinished tasks resubmitted, each at most
+        `retries` times; on Dask the scheduler reschedules a lost worker's task."""
+        tasks = list(tasks)
+        if self._client is not None:
+            from dask.distributed import as_completed
+
+            futures = {self._client.submit(fn, t, pure=False): i for i, t in enumerate(tasks)}
+            for future in as_completed(futures, loop=self._client.loop):  # this client (not a default one)
+                yield futures[future], future.result()
+            return
+        if self._pool is None:
+            for i, t in enumerate(tasks):
+                yield i, fn(t)
+            return
+        from concurrent.futures import as_completed as completed
+        from concurrent.futures.process import BrokenProcessPool
+
+        todo, attempts = set(range(len(tasks))), [0] * len(tasks)
+        while todo:
+            futures = {self._pool.submit(fn, tasks[i]): i for i in sorted(todo)}
+            try:
+                for future in completed(futures):
+                    i = futures[future]
+                    result = future.result()
+                    todo.discard(i)
+                    yield i, result
+            except BrokenProcessPool:
+                for future, i in futures.items():  # results that came in with the break are kept
+                    if i in todo and future.done() and not future.cancelled() and future.exception() is None:
+                        todo.discard(i)
+                        yield i, future.result()
+                for i in todo:
+                    attempts[i] += 1
+                    if attempts[i] > retries:
+                        raise RuntimeError(f"task {i} lost its worker {attempts[i]} times; giving up") from None
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = _new_pool(self.workers)
 
     def close(self, kill: bool = False) -> None:
         """Shut the pool down (waiting for running tasks) or, with `kill`, stop its workers now."""

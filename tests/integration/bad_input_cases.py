@@ -219,6 +219,7 @@ def _set_cases():
 
 
 #: Options: (id, arguments after the command, fragment)
+_MB = ["--set", "run.model=multibody"]
 _OPTION_CASES = [
     ("damper", ["--k", "5 kg"], "--k"),
     ("damper", ["--k", "-1 kN/mm"], "--k"),
@@ -292,6 +293,22 @@ _OPTION_CASES = [
     ("bifurcation", ["--output", "{out}/b.txt"], "--output"),
     ("bifurcation", ["-o", "{out}"], "--output"),
     ("bifurcation", ["--plot", "{out}/b.xyz"], "--plot"),
+    ("sweep", ["--axis", "run.speed=160 km/h", "-o", "{out}/s.nc"], "run.model"),  # the lateral model has no per-wheel forces
+    ("sweep", [*_MB, "-o", "{out}/s.nc"], "--axis"),
+    ("sweep", [*_MB, "--axis", "run.speed", "-o", "{out}/s.nc"], "--axis"),
+    ("sweep", [*_MB, "--axis", "run.speed=160 km/h,", "-o", "{out}/s.nc"], "--axis"),
+    ("sweep", [*_MB, "--axis", "run.sped=160 km/h", "-o", "{out}/s.nc"], "run.sped"),
+    ("sweep", [*_MB, "--axis", "run.speed=160,200", "-o", "{out}/s.nc"], "run.speed"),
+    ("sweep", [*_MB, "--axis", "run.speed=160 km/h,160 km/h", "-o", "{out}/s.nc"], "--axis"),
+    ("sweep", [*_MB, "--axis", "track.seed=1,2", "--seeds", "2", "-o", "{out}/s.nc"], "--axis"),
+    ("sweep", [*_MB, "--axis", "track.irregularity=bumpy", "-o", "{out}/s.nc"], "track.irregularity"),
+    ("sweep", [*_MB, "--axis", "wheel_rail.contact=profiles", "-o", "{out}/s.nc"], "wheel_rail.contact"),
+    ("sweep", [*_MB, "--seeds", "0", "-o", "{out}/s.nc"], "--seeds"),
+    ("sweep", [*_MB, "--seeds", "2", "--workers", "0", "-o", "{out}/s.nc"], "--workers"),
+    ("sweep", [*_MB, "--seeds", "2", "--scheduler", "foo", "-o", "{out}/s.nc"], "--scheduler"),
+    ("sweep", [*_MB, "--seeds", "2", "-o", "{out}/s.txt"], "--output"),
+    ("sweep", [*_MB, "--seeds", "2", "-o", "{out}"], "--output"),
+    ("sweep", [*_MB, "--seeds", "2", "-o", "{out}/good.h5"], "--output"),  # a run's trace, not a sweep: never overwritten
     ("vehicle", ["-o", "{out}/v.txt"], "--output"),
     ("vehicle", ["-o", "{out}"], "--output"),
     ("vehicle", ["-o", "{bad}/afile/v.toml"], "--output"),

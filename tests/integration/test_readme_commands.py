@@ -23,6 +23,7 @@ SHORTER = {
     "stability-map": ["--points", "6"],
     "root-locus": ["--points", "6"],
     "ride": ["--points", "64"],
+    "sweep": ["--set", 'run.duration="0.5 s"', "--set", 'run.step="4 ms"', "--workers", "1"],
 }
 #: Documented non-zero statuses (README): crosscheck exits 1 if worse than its tolerance.
 ALLOWED_STATUS = {"crosscheck": (0, 1)}
