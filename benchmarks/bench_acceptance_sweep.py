@@ -5,7 +5,7 @@ here, one thread per worker), each as one `vehicle-mbs sweep` command in a fresh
 Runs: the 3-D vehicle (type 2, full physics: gravity, elastic normal contact, gyroscopic moment;
 conicity contact 0.3, linear Kalker creep), 7.5 s each (2 s settling, then one 5 s comfort block and
 the 100 m stability window at every speed), step 4 ms, over speed (5) x track section (German low and
-high level spectra) x seed (20). Takes about 20 minutes of two cores: not part of `make bench`; run
+high level spectra) x seed (20). Took 63 minutes on 2 shared cores (load 7-13): not part of `make bench`; run
 alone with `python benchmarks/bench_acceptance_sweep.py`. Writes outputs/bench_acceptance_sweep.md
 and the two datasets outputs/bench_sweep_local.nc, outputs/bench_sweep_dask.nc (removed first: the
 sweeps are measured from scratch, not resumed).

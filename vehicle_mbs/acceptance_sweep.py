@@ -17,10 +17,11 @@ the figures of acceptance_run.summarise_acceptance: `y_over_q_2m_max` against `y
 `sum_y_2m_max` against `sum_y_limit`, `wheel_unloading_max`, `Y_section`, `Q_section`,
 `SumY_section` (0.15 % / 50 % (quasi-static) / 99.85 % values), `stability_rms_max` against
 `stability_limit` at `stability_f0`, `n_mv`, `sperling`, and each figure's `<figure>_verdict`;
-NaN / 'not assessed' where a run could not assess a figure. With a `seed` axis, each numeric
-per-run figure also over the seeds: `<name>_over_seeds` with dimension `seed_percentile`
-(0.15, 50, 99.85 %, numpy's linear interpolation over the finished runs; `runs_over_seeds` counts
-them). Root attributes: the sweep's definition (scenario, --set values, axes) as JSON text.
+NaN / 'not assessed' where a run could not assess a figure (`ride_nmv_verdict`: the comfort class
+of the worse floor point). With a `seed` axis, each numeric per-run figure also over the seeds:
+`<name>_over_seeds` with dimension `seed_percentile` (0.15, 50, 99.85 %, numpy's linear
+interpolation over the complete runs; `runs_over_seeds` counts them). Root attributes: the sweep's
+definition (scenario, --set values, axes) as JSON text.
 
 Resuming. A sweep whose output exists with the same definition skips the runs already finished
 ('complete' or 'diverged'); a different definition is refused. The file is rewritten (temporary
@@ -239,8 +240,10 @@ def fill_run(ds, axes, idx: tuple, result: dict) -> None:
     for v in VERDICTS + ("ride_nmv",):
         if v in missing:
             text = "not assessed: " + missing[v]["reason"]
+        elif v == "ride_nmv" and v in acc:  # no limit: the comfort class of the worse floor point
+            text = max(acc[v]["points"].values(), key=lambda r: r["n_mv"])["class"]
         elif v in acc:
-            text = acc[v].get("verdict", "assessed")
+            text = acc[v]["verdict"]
         else:
             text = ""
         ds[f"{v}_verdict"][at] = text
@@ -248,15 +251,16 @@ def fill_run(ds, axes, idx: tuple, result: dict) -> None:
 
 def over_seeds(ds):
     """The numeric per-run figures' percentiles (SECTION_PERCENTILES) over the seed dimension of
-    the finished runs, as `<name>_over_seeds` (dimension seed_percentile), and `runs_over_seeds`."""
+    the complete runs (a diverged run's figures hold only before its stop), as `<name>_over_seeds`
+    (dimension seed_percentile), and `runs_over_seeds`."""
     from .analysis.acceptance import SECTION_PERCENTILES
 
     out = ds.drop_vars([v for v in ds.data_vars if v.endswith("_over_seeds")])
     if SEED_DIM not in ds.dims:
         return out
-    finished = ds.run_status.isin(list(FINISHED))
+    finished = ds.run_status == "complete"
     out["runs_over_seeds"] = finished.sum(SEED_DIM).astype(np.int32)
-    out["runs_over_seeds"].attrs = {"units": "1", "long_name": "finished runs over the seeds"}
+    out["runs_over_seeds"].attrs = {"units": "1", "long_name": "complete runs over the seeds"}
     out = out.assign_coords(seed_percentile=("seed_percentile", np.asarray(SECTION_PERCENTILES), {"units": "%"}))
     for name in list(FIGURES) + list(SECTIONS) + ["sperling"]:
         v = ds[name].where(finished)

@@ -21,8 +21,8 @@ from vehicle_mbs.errors import ScenarioError
 pytestmark = pytest.mark.integration
 
 ROOT = Path(__file__).resolve().parents[2]
-#: 2.3 s runs at 4 ms steps: 0.3 s after the 2 s settling, enough for the 2 m means and dQ/Q.
-SETS = ["run.model=multibody", 'run.duration=2.3 s', "run.step=4 ms", "track.irregularity=tbt3352"]
+#: 2.1 s runs at 4 ms steps: 0.1 s (4.4 m at 160 km/h) after the 2 s settling, enough for the 2 m means and dQ/Q.
+SETS = ["run.model=multibody", "run.duration=2.1 s", "run.step=4 ms", "track.irregularity=tbt3352"]
 SOURCE = "paper_350kmh"
 
 
@@ -55,6 +55,7 @@ def test_dataset_holds_the_runs(sweep):
     assert str(cell.y_over_q_verdict.values) == one["acceptance"]["y_over_q"]["verdict"]
     assert str(cell.stability_verdict.values).startswith("not assessed: needs 100 m")
     assert np.isnan(cell.stability_rms_max.values).all()
+    assert str(cell.ride_nmv_verdict.values).startswith("not assessed: needs 5 s")
     # seeds differ, and the percentiles over them are numpy's of the two runs
     assert not np.allclose(ds.y_over_q_2m_max.sel(seed=1), ds.y_over_q_2m_max.sel(seed=2))
     p = np.percentile(ds.sum_y_2m_max.values, [0.15, 50, 99.85], axis=1)
