@@ -63,7 +63,7 @@ def main() -> None:
     rows.append(("2 local workers (process pool)", wall, r))
     dask_out = out / "bench_sweep_dask.nc"
     dask_out.unlink(missing_ok=True)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=":0") as cluster:
         wall, r = timed(command(dask_out, "--scheduler", cluster.scheduler_address))
     rows.append(("Dask scheduler, 2 workers (LocalCluster, 1 thread each)", wall, r))
     lines = [f"# Acceptance sweep: {rows[0][2]['runs']} runs", "", f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores "

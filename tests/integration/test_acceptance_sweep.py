@@ -150,7 +150,7 @@ def test_dask_scheduler_gives_the_local_numbers(sweep, tmp_path):
 
     out, _ = sweep
     local = xr.load_dataset(out, engine="h5netcdf")
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=":0") as cluster:
         summary = run_sweep(SOURCE, SETS, axes(), tmp_path / "d.nc", scheduler=cluster.scheduler_address, progress=False)
     assert summary["complete"] == 4 and summary["scheduler"].startswith("tcp://")
     remote = xr.load_dataset(tmp_path / "d.nc", engine="h5netcdf")
