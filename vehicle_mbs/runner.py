@@ -70,9 +70,9 @@ def trace_attributes(scenario) -> dict:
 
 def linear_hunting_frequency(scenario) -> float | None:
     """Hunting frequency [Hz] of the eigen model at the run's operating point (the EN 14363
-    band-pass centre), or None if the run is not on the eigen model's contact (profile contact:
-    the assessment then takes the spectrum peak)."""
-    if scenario.wheel_rail.contact != "conicity":
+    band-pass centre), or None if the run is not on the eigen model's vehicle or contact (a vehicle
+    file, profile contact: the assessment then takes the spectrum peak)."""
+    if scenario.wheel_rail.contact != "conicity" or scenario.description is not None:
         return None
     from .linear.assembly import LinearModel
     from .linear.modes import compute_modes
@@ -89,9 +89,14 @@ def summarise_run(trace, scenario, status: str, acceptance=None) -> dict:
 
 
 def bogie_mass(scenario) -> float:
-    """Mass of one bogie [kg]: frame, two wheelsets, two motors."""
-    p = scenario.vehicle.params
-    return p.m_f + 2 * (p.m_w + p.m_m)
+    """Mass [kg] of one bogie (frame, wheelsets, motors): from the parameter set, or for a vehicle file
+    the mass of all bodies but the reference body (the car body) shared by the frames (role 'frame')."""
+    d = scenario.description
+    if d is None:
+        p = scenario.vehicle.params
+        return p.m_f + 2 * (p.m_w + p.m_m)
+    frames = sum(1 for b in d.bodies if b.role == "frame")
+    return sum(b.mass for b in d.bodies if b.name != d.reference_body) / max(1, frames)
 
 
 def acceptance_inputs(scenario, static_wheel_load):

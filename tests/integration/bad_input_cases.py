@@ -12,6 +12,8 @@ from __future__ import annotations
 import os
 
 FAST = ["--set", 'run.duration="0.2 s"']
+#: the options the curving command needs
+CURVE = ["--radius", "3000 m", "--cant", "150 mm"]
 
 #: Scenario files made by make_bad_files: name -> bytes.
 SCENARIO_FILES = {
@@ -65,7 +67,32 @@ SCENARIO_FILES = {
     "rail_garbage.toml": b'format = 1\n[wheel_rail]\nrail_profile = "garbage.txt"\n',
     "rail_dir.toml": b'format = 1\n[wheel_rail]\nrail_profile = "adir"\n',
     "rail_number.toml": b"format = 1\n[wheel_rail]\nrail_profile = 60\n",
+    # vehicle description files ([vehicle] file, relative to the scenario's folder) on the 3-D model
+    "vfile_missing.toml": b'format = 1\n[vehicle]\nfile = "nowhere_vehicle.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_malformed.toml": b'format = 1\n[vehicle]\nfile = "vehicle_malformed.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_format.toml": b'format = 1\n[vehicle]\nfile = "vehicle_format2.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_kind.toml": b'format = 1\n[vehicle]\nfile = "vehicle_kind.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_parameter.toml": b'format = 1\n[vehicle]\nfile = "vehicle_parameter.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_unit.toml": b'format = 1\n[vehicle]\nfile = "vehicle_unit.toml"\n[run]\nmodel = "multibody"\n',
+    "vfile_dir.toml": b'format = 1\n[vehicle]\nfile = "adir"\n[run]\nmodel = "multibody"\n',
+    "vfile_key.toml": b'format = 1\n[vehicle]\nfile = "vehicle_ok.toml"\nm_c = "30 t"\n[run]\nmodel = "multibody"\n',
+    "vfile_ok.toml": b'format = 1\n[vehicle]\nfile = "vehicle_ok.toml"\n',
+    # designed track (vehicle_mbs/track/design.py)
+    "sections_kind.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "spiral"\nlength = "100 m"\n',
+    "sections_radius.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "curve"\nlength = "400 m"\n'
+                            b'radius = "-5 m"\ndirection = "left"\ncant = "150 mm"\n',
+    "sections_cant.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "curve"\nlength = "400 m"\n'
+                          b'radius = "3000 m"\ndirection = "left"\ncant = "500 mm"\n',
+    "sections_unit.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "straight"\nlength = 100\n',
+    "sections_lateral.toml": b'format = 1\n[[track.sections]]\nkind = "straight"\nlength = "100 m"\n',
+    "design_missing.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "nowhere.csv"\n',
+    "design_header.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "design_header.csv"\n',
+    "design_order.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "design_order.csv"\n',
 }
+
+_VEHICLE_BODY = b'format = 1\n[[body]]\nname = "box"\nmass = "1000 kg"\ninertia = ["1 kg*m^2", "1 kg*m^2", "1 kg*m^2"]\ncg = ["0 m", "0 m", "1 m"]\n'
+_VEHICLE_ELEMENT = b'[[element]]\nname = "spring"\nbodies = ["box", "track"]\npoint = ["0 m", "0 m", "1 m"]\naxis = [0, 0, 1]\n'
+
 
 #: Other files made by make_bad_files (referenced by the scenarios above or by --set).
 DATA_FILES = {
@@ -79,6 +106,14 @@ DATA_FILES = {
     "latin1.txt": "# profil \xe9\n0 0\n1 1\n2 2\n3 3\n".encode("latin-1"),
     "garbage.txt": b"this is not\na profile\n",
     "afile": b"a regular file\n",
+    "vehicle_malformed.toml": b"format = 1\n[[body]\n",
+    "vehicle_format2.toml": b"format = 2\n",
+    "vehicle_kind.toml": _VEHICLE_BODY + _VEHICLE_ELEMENT + b'kind = "magic"\n',
+    "vehicle_parameter.toml": _VEHICLE_BODY + _VEHICLE_ELEMENT + b'kind = "spring_damper"\nstiffness = "1 kN/mm"\ncolour = "red"\n',
+    "vehicle_unit.toml": _VEHICLE_BODY + _VEHICLE_ELEMENT + b'kind = "spring_damper"\nstiffness = "5 kg"\n',
+    "vehicle_ok.toml": _VEHICLE_BODY,
+    "design_header.csv": b"s, kappa, e\n0, 0, 0\n100, 0, 0\n",
+    "design_order.csv": b"distance [m], curvature [1/m], cant [mm]\n0, 0, 0\n100, 0, 0\n50, 0, 0\n",
 }
 
 
@@ -145,11 +180,26 @@ def _scenario_cases():
         ("info", "rail_number.toml", "wheel_rail.rail_profile"),
         ("run", "wheel_binary.toml", "binary.txt"),
         ("info", "nowhere.toml", "nowhere.toml"),
+        ("run", "vfile_missing.toml", "nowhere_vehicle.toml"),
+        ("run", "vfile_malformed.toml", "malformed TOML"),
+        ("crosscheck", "vfile_format.toml", "format"),
+        ("run", "vfile_kind.toml", "magic"),
+        ("run", "vfile_parameter.toml", "element.spring.colour"),
+        ("vehicle", "vfile_unit.toml", "element.spring.stiffness"),
+        ("run", "vfile_dir.toml", "adir"),
+        ("run", "vfile_key.toml", "vehicle.m_c"),
+        ("modes", "vfile_ok.toml", "vehicle.file"),
+        ("run", "vfile_ok.toml", "vehicle.file"),
+        ("crosscheck", "vfile_ok.toml", "vehicle.file"),
         ("modes", "adir", "adir"),
     ]
+    rows += [("curving", "sections_kind.toml", "track.sections[0].kind"), ("run", "sections_radius.toml", "track.sections[0].radius"),
+             ("info", "sections_cant.toml", "500 mm"), ("modes", "sections_unit.toml", "has no unit"),
+             ("run", "sections_lateral.toml", "run.model"), ("curving", "design_missing.toml", "nowhere.csv"),
+             ("run", "design_header.toml", "header"), ("info", "design_order.toml", "non-decreasing")]
     out = []
     for command, name, fragment in rows:
-        extra = ["-o", "{out}/good.h5"] if command in ("run", "optimise") else []
+        extra = ["-o", "{out}/good.h5"] if command in ("run", "optimise") else CURVE if command == "curving" else []
         out.append((f"{command}-{name}", [command, "{bad}/" + name, *extra], fragment))
     return out
 
@@ -200,6 +250,8 @@ _SET_CASES = [
     ("run", "run.duration=1e9 s", "run.duration"),
     ("info", "wheel_rail.friction=0", "wheel_rail.friction"),
     ("conicity", "wheel_rail.gauge=1435", "wheel_rail.gauge"),
+    ("crosscheck", "vehicle.file=no/such_vehicle.toml", "no/such_vehicle.toml"),
+    ("critical-speed", "vehicle.file=", "vehicle.file"),
 ]
 
 
@@ -293,6 +345,19 @@ _OPTION_CASES = [
     ("bifurcation", ["--output", "{out}/b.txt"], "--output"),
     ("bifurcation", ["-o", "{out}"], "--output"),
     ("bifurcation", ["--plot", "{out}/b.xyz"], "--plot"),
+    ("curving", ["--radius", "3000", "--cant", "150 mm"], "--radius"),
+    ("curving", ["--radius", "0 m", "--cant", "150 mm"], "--radius"),
+    ("curving", ["--radius", "3000 m", "--cant", "400 mm"], "--cant"),
+    ("curving", ["--radius", "3000 m", "--cant", "150 kg"], "--cant"),
+    ("curving", ["--radius", "3000 m"], "--cant"),
+    ("curving", [*CURVE, "--speed", "2000 km/h"], "--speed"),
+    ("curving", [*CURVE, "--direction", "up"], "--direction"),
+    ("curving", [*CURVE, "--speeds", "200 km/h"], "--speeds"),
+    ("curving", [*CURVE, "--speeds", "200 km/h,x"], "--speeds"),
+    ("curving", [*CURVE, "--speeds", "100 km/h,200 km/h", "--radii", "1000 m,2000 m"], "--radii"),
+    ("curving", [*CURVE, "--radii", "1000 m,-2 m"], "--radii"),
+    ("curving", [*CURVE, "--speeds", "100 km/h,200 km/h", "--plot", "{out}/c.xyz"], "--plot"),
+    ("curving", [*CURVE, "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.rail_profile=nowhere.txt"], "wheel_rail.rail_profile"),
     ("sweep", ["--axis", "run.speed=160 km/h", "-o", "{out}/s.nc"], "run.model"),  # the lateral model has no per-wheel forces
     ("sweep", [*_MB, "-o", "{out}/s.nc"], "--axis"),
     ("sweep", [*_MB, "--axis", "run.speed", "-o", "{out}/s.nc"], "--axis"),
@@ -302,7 +367,7 @@ _OPTION_CASES = [
     ("sweep", [*_MB, "--axis", "run.speed=160 km/h,160 km/h", "-o", "{out}/s.nc"], "--axis"),
     ("sweep", [*_MB, "--axis", "track.seed=1,2", "--seeds", "2", "-o", "{out}/s.nc"], "--axis"),
     ("sweep", [*_MB, "--axis", "track.irregularity=bumpy", "-o", "{out}/s.nc"], "track.irregularity"),
-    ("sweep", [*_MB, "--axis", "wheel_rail.contact=profiles", "-o", "{out}/s.nc"], "wheel_rail.contact"),
+    ("sweep", [*_MB, "--axis", "wheel_rail.contact=magic", "-o", "{out}/s.nc"], "wheel_rail.contact"),
     ("sweep", [*_MB, "--seeds", "0", "-o", "{out}/s.nc"], "--seeds"),
     ("sweep", [*_MB, "--seeds", "2", "--workers", "0", "-o", "{out}/s.nc"], "--workers"),
     ("sweep", [*_MB, "--seeds", "2", "--scheduler", "foo", "-o", "{out}/s.nc"], "--scheduler"),

@@ -4,14 +4,16 @@ accelerations; SI units. The names follow the lateral model's trace where the qu
 - carbody_acc_front / rear [m/s^2]: lateral acceleration of the car body floor (height `floor`
   above top of rail) above the front / rear frame's centre; carbody_acc_longitudinal / _vertical
   [m/s^2] (floor: front, rear): the other two components at the same points (EN 12299 ride
-  comfort); all in the track frame (on straight track the global x, y, z), without gravity;
-- frame_acc [m/s^2] (bogie): lateral acceleration of each frame's centre of gravity;
-  frame_acc_above_wheelset [m/s^2] (wheelset): lateral acceleration of the frame point above each
-  wheelset's centre (at the frame's height; the frame is the one nearest in x), EN 14363 stability;
+  comfort), along the design track and vertical (global z: a cant is not turned out), without gravity;
+- frame_acc [m/s^2] (bogie): lateral acceleration of each frame's centre of gravity
+  (both horizontal, across the design track: along y on straight track, normal to the design
+  heading on a curve, where they include the centripetal V^2/R);
+  frame_acc_above_wheelset [m/s^2] (wheelset): the same at the frame point above each wheelset's
+  centre (at the frame's height; the frame is the one nearest in x), EN 14363 stability;
 - wheelset_y_rel [m] (wheelset): lateral displacement relative to the track centre line;
 - wheel_load Q [N], wheel_lateral_force Y [N] (wheel: w1L, w1R, ...): vertical and lateral contact
-  force on each wheel (track frame, Y positive to the left; with rigid normal contact Q is not
-  recorded: the constraints carry it), creepage_longitudinal / _lateral [-] per wheel;
+  force on each wheel (track frame, Y positive to the left; with rigid normal contact Q includes the
+  constraints' share, simulate.constraint_wheel_loads), creepage_longitudinal / _lateral [-] per wheel;
 - axle_lateral_force [N] (axle: 1, 2, ...): the sum of Y over the axle (the track shift force SumY);
 - yaw_damper_stroke [m] (yawdamper): elongation, frame point minus car body point along the axis;
   yaw_damper_force [N]: the series spring force (tension positive; not for the pure-damping model);
@@ -63,6 +65,16 @@ def spec(model) -> tuple[dict, dict]:
     return out, {k: v for k, v in dims.items() if v}
 
 
+def _lateral(model, points, a) -> np.ndarray:
+    """The horizontal component of accelerations a (n, 3) [m/s^2] across the design track at the
+    ground points (n, 3) [m]: a_y on straight track, on a curve the normal to the design heading."""
+    track = model.contact.track if model.contact is not None else None
+    if track is None or track.design is None:
+        return a[:, 1]
+    h = track.design_heading(track.distance(points))
+    return -np.sin(h) * a[:, 0] + np.cos(h) * a[:, 1]
+
+
 def compute(model, record, rows: slice, floor: float) -> dict:
     """The signals of `spec(model)` for the samples `rows` of a simulate.Record [SI]; floor [m] the
     car body floor height above top of rail."""
@@ -76,18 +88,19 @@ def compute(model, record, rows: slice, floor: float) -> dict:
     if "carbody_acc_front" in names:
         car = next(b for b in d.bodies if b.role == "carbody")
         xs = sorted((bodies[f].cg[0] for f in frames), reverse=True)
-        a = [point_acceleration(ix, car, (x, 0.0, floor), q, qd, qdd) for x in (xs[0], xs[-1])]
-        out["carbody_acc_front"], out["carbody_acc_rear"] = a[0][:, 1], a[1][:, 1]
-        out["carbody_acc_longitudinal"] = np.stack([v[:, 0] for v in a], axis=1)
-        out["carbody_acc_vertical"] = np.stack([v[:, 2] for v in a], axis=1)
+        pa = [point_acceleration(ix, car, (x, 0.0, floor), q, qd, qdd) for x in (xs[0], xs[-1])]
+        out["carbody_acc_front"], out["carbody_acc_rear"] = (_lateral(model, p, a) for p, a in pa)
+        out["carbody_acc_longitudinal"] = np.stack([_longitudinal(model, p, a) for p, a in pa], axis=1)
+        out["carbody_acc_vertical"] = np.stack([a[:, 2] for _, a in pa], axis=1)
     if frames:
-        out["frame_acc"] = np.stack([qdd[:, ix[f"{f}.y"]] for f in frames], axis=1)
+        out["frame_acc"] = np.stack([_lateral(model, np.asarray(bodies[f].cg) + q[:, [ix[f"{f}.{c}"] for c in "xyz"]],
+                                              qdd[:, [ix[f"{f}.{c}"] for c in "xyz"]]) for f in frames], axis=1)
     if "frame_acc_above_wheelset" in names:
         above = []
         for w in d.wheelsets:
             x = bodies[w.body].cg[0]
             frame = bodies[min(frames, key=lambda f: abs(bodies[f].cg[0] - x))]
-            above.append(point_acceleration(ix, frame, (x, frame.cg[1], frame.cg[2]), q, qd, qdd)[:, 1])
+            above.append(_lateral(model, *point_acceleration(ix, frame, (x, frame.cg[1], frame.cg[2]), q, qd, qdd)))
         out["frame_acc_above_wheelset"] = np.stack(above, axis=1)
     contact = model.contact
     if contact is not None and d.wheelsets:
@@ -96,7 +109,10 @@ def compute(model, record, rows: slice, floor: float) -> dict:
                    wheel_lateral_force=Y, axle_lateral_force=Y[:, 0::2] + Y[:, 1::2],
                    creepage_longitudinal=record.creepage_longitudinal[rows].reshape(len(t), -1),
                    creepage_lateral=record.creepage_lateral[rows].reshape(len(t), -1))
-        s = q[:, ix[f"{leading_wheelset(model)}.x"]]  # distance of the leading wheelset from its start
+        lead = leading_wheelset(model)  # its distance from its start: along x on straight track, projected on a curve
+        s = q[:, ix[f"{lead}.x"]]
+        if contact.track.design is not None:
+            s = contact.track.distance(np.asarray(bodies[lead].cg) + q[:, [ix[f"{lead}.{c}"] for c in "xyz"]])
         for component in ("alignment", "cross_level", "gauge"):
             out[f"track_{component}"] = contact.track.at(s, component)
     if "yaw_damper_stroke" in names:
@@ -119,15 +135,26 @@ def compute(model, record, rows: slice, floor: float) -> dict:
     return out
 
 
-def point_acceleration(index: dict, body, point, q, qd, qdd) -> np.ndarray:
-    """Acceleration (samples, 3) [m/s^2] of the material point of `body` (a description body) at
-    `point` (x, y, z) [m] of the reference configuration, from its node's coordinates, rates and
-    accelerations (samples, all coordinates; `index` label -> column): a + alpha x r + omega x (omega x r)."""
+def point_acceleration(index: dict, body, point, q, qd, qdd) -> tuple[np.ndarray, np.ndarray]:
+    """(position [m], acceleration [m/s^2]), each (samples, 3), of the material point of `body` (a
+    description body) at `point` (x, y, z) [m] of the reference configuration, from its node's
+    coordinates, rates and accelerations (samples, all coordinates; `index` label -> column):
+    a + alpha x r + omega x (omega x r)."""
     cols = [index[f"{body.name}.{c}"] for c in ("x", "y", "z", "phi", "theta", "psi")]
     st = BodyState(q[:, cols], qd[:, cols], np.tile(body.cg, (len(q), 1)))
     alpha = np.einsum("kij,kj->ki", st.G, qdd[:, cols[3:]]) + st.alpha_conv
     r = np.einsum("kij,j->ki", st.R, np.subtract(point, body.cg))
-    return qdd[:, cols[:3]] + np.cross(alpha, r) + np.cross(st.omega, np.cross(st.omega, r))
+    return np.asarray(body.cg) + q[:, cols[:3]] + r, qdd[:, cols[:3]] + np.cross(alpha, r) + np.cross(st.omega, np.cross(st.omega, r))
+
+
+def _longitudinal(model, points, a) -> np.ndarray:
+    """The horizontal component of accelerations a (n, 3) [m/s^2] along the design track at the
+    ground points (n, 3) [m]: a_x on straight track, on a curve along the design heading."""
+    track = model.contact.track if model.contact is not None else None
+    if track is None or track.design is None:
+        return a[:, 0]
+    h = track.design_heading(track.distance(points))
+    return np.cos(h) * a[:, 0] + np.sin(h) * a[:, 1]
 
 
 def static_wheel_loads(model) -> np.ndarray:

@@ -1,17 +1,24 @@
 """Time integration of the 3-D vehicle: track input, solver settings, recording, stop conditions.
 
-- Track input: the scenario's irregularity (vehicle_mbs.track) as a sampled track frame
-  (multibody.track: s = 0 at the leading wheelset's start position, faded in over the first
-  V * FADE_IN metres), read by every wheelset at its own distance (absolute coordinates: no delays
-  to compute). Alignment with its slope (the
-  rails' heading), vertical level, cross level and gauge deviation; with rigid normal contact the
-  vertical components are not felt (the constraints hold the wheelsets on the design track).
+- Track input: the scenario's design (track.sections or track.design: straights, clothoids,
+  curves, cant; vehicle_mbs.track.design) with its irregularity (vehicle_mbs.track) as a sampled
+  track frame (multibody.track: s = 0 at the leading wheelset's start position, the irregularity
+  faded in over the first V * FADE_IN metres), read by every wheelset and trolley at its own
+  distance (absolute coordinates: no delays to compute). Alignment with its slope (the
+  rails' heading), vertical level, cross level and gauge deviation. Elastic normal contact feels
+  all four (tests/integration/test_multibody_time_domain.py). Rigid normal contact holds every
+  wheelset's bounce and roll at the design track's: vertical level, cross level and the wheelset
+  drop of a gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static
+  value); alignment acts, and a gauge deviation only through the rolling radii in the longitudinal
+  creepages (with the spin held at V/r0 a wider gauge brakes every wheel: a defect, see
+  docs/vehicle-description.md).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
   rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
   builder.STROKE_MASS so that initial accelerations are consistent.
 - Recording: a pre-step function copies all coordinates, rates and accelerations every `stride`
   steps, with the per-wheel outputs of the contact law at that state (wheel load Q, lateral force Y,
-  creepages, position relative to the track), which the divergence check reads too.
+  creepages, position relative to the track), which the divergence check reads too. With rigid
+  normal contact Q adds the share the constraints carry (`constraint_wheel_loads`).
 - Stop: a non-finite state or a wheelset further than `clearance` [m] from the track centre line
   ('diverged'); Ctrl-C or SIGTERM ('interrupted', the signal number kept).
 SI units (s, m, rad, N).
@@ -30,6 +37,7 @@ import numpy as np
 
 from ..integrators import INTEGRATORS
 from . import track
+from .builder import set_track
 
 SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTEGRATORS.items()}
 
@@ -65,17 +73,27 @@ class Record:
 
 
 def set_scenario_track(model, scenario, duration: float) -> None:
-    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: straight,
-    with the irregularity from s = -(wheelbase spread) - 10 m to V duration + 10 m (multibody.track)."""
+    """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: its design
+    (track.sections or track.design; straight without) with the irregularity, from s = -(wheelbase
+    spread) - 10 m to V duration + 10 m (multibody.track)."""
     from ..track import from_scenario
+    from ..track.design import from_scenario as design_of
 
-    if scenario.track.irregularity == "none":
+    design = design_of(scenario.track)
+    if scenario.track.irregularity == "none" and design is None:
         return
-    irr = from_scenario(scenario)
+    irr = None if scenario.track.irregularity == "none" else from_scenario(scenario)
+    set_design_track(model, design, irr, duration)
+
+
+def set_design_track(model, design, irregularity, duration: float) -> None:
+    """Put `model` on `design` (vehicle_mbs.track.design.Design or None) with `irregularity` (or None)
+    for a run of `duration` [s], s = 0 at the leading wheelset's start."""
     lead = leading_wheelset(model)
     bodies = {b.name: b for b in model.description.bodies}
     spread = bodies[lead].cg[0] - min(bodies[w.body].cg[0] for w in model.description.wheelsets)
-    model.contact.set_track(track.straight(irr, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0]))
+    table = track.laid(design, irregularity, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0])
+    set_track(model, table)
 
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
@@ -87,6 +105,11 @@ def settings(duration: float, step: float, spectral_radius: float = 0.9, relativ
     ti.endTime = ti.numberOfSteps * step
     ti.verboseMode = 0
     ti.newton.useModifiedNewton = True
+    # a new Jacobian after 3 modified iterations, not 8: in a curve the headings and the cant turn the
+    # bodies away from the configuration of the last Jacobian (R 3000 m, 150 mm, 200 km/h: 4.7 -> 3.5
+    # iterations per step, 27 % less CPU); the straight runs measured never need a fourth iteration
+    ti.newton.maxModifiedNewtonIterations = 3
+    ti.newton.maxModifiedNewtonRestartIterations = 3
     ti.newton.relativeTolerance = relative_tolerance
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
@@ -101,8 +124,9 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
              integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None) -> Record:
     """Integrate `model` (a builder.Vehicle3D in equilibrium) over `duration` [s] at `step` [s].
 
-    kick [m]: initial lateral displacement of the leading wheelset (with the roll that keeps both
-    wheels' contact, lambda kick / l0, so that the wheel loads start unchanged); clearance [m]: a wheelset further
+    kick [m]: initial lateral displacement of the leading wheelset (on elastic contact with the rise
+    and roll of rigid contact at that shift, `contact.kick_pose`, so that the wheel loads start
+    nearly unchanged); clearance [m]: a wheelset further
     than this from the track centre line stops the run as diverged; progress(k, n): called every
     few hundred steps.
     """
@@ -112,9 +136,10 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if kick and lead is not None:
         q0 = q0.copy()
         q0[model.index[f"{lead}.y"]] += kick
-        w = next(w for w in model.description.wheelsets if w.body == lead)
         if model.contact is not None and model.physics.normal == "elastic":
-            q0[model.index[f"{lead}.phi"]] += model.contact.conicity * kick / w.l0
+            rise, roll = model.contact.kick_pose([w.body for w in model.description.wheelsets].index(lead), kick)
+            q0[model.index[f"{lead}.z"]] += rise
+            q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
     s = settings(duration, step, spectral_radius)
     n_steps = int(s.timeIntegration.numberOfSteps)
@@ -127,30 +152,40 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
-    state = {"row": 0, "step": 0, "stop": None}
+    state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0}
+    dt_sample = stride * step
+    buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
 
     def pre_step(mbs_, t):
-        t = t - step
+        # Exudyn passes the end time of the coming step; the state is at its start: the previous
+        # step's end, or the same start again when the solver retries a step with a smaller one
+        start = state["start"] if t < state["end"] - 1e-12 else state["end"]
+        state["start"], state["end"] = start, t
         k = state["step"]
         state["step"] = k + 1
         if state["stop"] is not None:
             return False
-        if k % stride:
+        if start < state["next"] - 1e-6 * step:
             return True
+        state["next"] += dt_sample
         q = np.asarray(mbs_.systemData.GetODE2Coordinates())
         if not np.all(np.isfinite(q)):
-            state["stop"] = ("diverged", f"non-finite state at t = {t:.3f} s")
+            state["stop"] = ("diverged", f"non-finite state at t = {start:.3f} s")
             return False
         r = state["row"]
-        T[r], Q[r], QD[r], QDD[r] = t, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
+        if r == buffers[0].shape[0]:  # more samples than planned (retried steps): grow
+            buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
+        Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
+        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
         state["row"] = r + 1
         if contact is not None and n_ws:
-            out = contact.evaluate(t, q[cols], QD[r][cols])
-            load[r], lateral[r], xi[r], eta[r], y_rel[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
-            if np.abs(y_rel[r]).max() > clearance:
-                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {t:.3f} s")
+            out = contact.evaluate(start, q[cols], QDb[r][cols])
+            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = (out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"],
+                                                    out["eta"], out["y_rel"])
+            if np.abs(YRb[r]).max() > clearance:
+                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {start:.3f} s")
         if progress is not None and k % 500 == 0:
-            progress(k, n_steps)
+            progress(min(k, n_steps), n_steps)
         return state["stop"] is None
 
     mbs.SetPreStepUserFunction(pre_step)
@@ -179,8 +214,33 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     if ok is False and state["stop"] is None:
         status, message = "diverged", f"the solver failed at t = {mbs.systemData.GetTime():.3f} s"
     r = state["row"]
-    return Record(T[:r], Q[:r], QD[:r], QDD[:r], list(model.labels), load[:r], lateral[:r], xi[:r], eta[:r], y_rel[:r], status,
-                  message, wall, state.get("signal"))
+    T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r] for b in buffers)
+    return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"))
+
+
+#: Sign of Exudyn's constraint reactions during time integration relative to SolveStatic's: its
+#: dynamic solvers store the Lagrange multipliers with the opposite sign (measured at rest on a
+#: wheelset's bounce lock: -130345 N in SolveDynamic, +130345 N after SolveStatic)
+DYNAMIC_REACTION_SIGN = -1.0
+
+
+def constraint_wheel_loads(model, sign: float = 1.0) -> np.ndarray:
+    """(wheelsets, 2) [N], L then R: the vertical wheel-rail force that the rigid normal contact's
+    constraints carry at the current state (zeros with elastic contact, whose law gives it all). The
+    vertical force F [N] and the roll moment M [N*m] of the trolley joint that holds the wheelset's
+    bounce and roll (joint frame = track frame) are vertical forces at its contact points y = +-l0:
+    Q_L = F / 2 + M / (2 l0), Q_R = F / 2 - M / (2 l0). `sign`: 1 after
+    SolveStatic, DYNAMIC_REACTION_SIGN inside a time integration. With TrapezoidalIndex2 the
+    multipliers are those of the velocity-level constraints and drift (6 % after 0.05 s at rest):
+    generalized-alpha gives Q to 1e-9."""
+    out = np.zeros((len(model.description.wheelsets), 2))
+    locks = model.state.get("normal_locks", {})
+    for k, w in enumerate(model.description.wheelsets):
+        lock = locks.get(w.body, {})
+        F = model.mbs.GetObjectOutput(lock["z"], exu.OutputVariableType.ForceLocal)[2] if "z" in lock else 0.0
+        M = -model.mbs.GetObjectOutput(lock["roll"], exu.OutputVariableType.TorqueLocal)[0] if "roll" in lock else 0.0  # sign: tests (off-centre car body)
+        out[k] = sign * (0.5 * F + 0.5 * M / w.l0), sign * (0.5 * F - 0.5 * M / w.l0)
+    return out
 
 
 def leading_wheelset(model):
