@@ -38,6 +38,7 @@ COMMANDS = {
     "optimise": ("optimise", "NSGA-II of the yaw damper on paper eq 18 (Wy_low, Wy_high, zeta_low), four cases of section 4.2"),
     "vehicle": ("vehicle", "the scenario's vehicle as a description file (bodies, force elements, wheelsets): vehicle export"),
     "curving": ("curving", "quasi-static curving of the 3-D vehicle in a curve with cant: shifts, attack angles, Y, Q, car body acceleration; speed and radius sweeps"),
+    "sweep": ("sweep", "acceptance runs of the 3-D vehicle over a grid of scenario values (speed x section x seed ...) into one netCDF dataset"),
     "bifurcation": ("bifurcation", "nonlinear critical speed (speed ramp-down from hunting) and bifurcation diagram on real profiles"),
 }
 
