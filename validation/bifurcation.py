@@ -23,8 +23,10 @@ from pathlib import Path
 import numpy as np
 
 from vehicle_mbs.io import save_figure
-from vehicle_mbs.mbs.bifurcation import (bifurcation, cycle_verdict, final_amplitude, fold_bracket, fold_speed,
-                                         history, limit_cycle_state, linear_critical_speed, start_speed)
+from vehicle_mbs.analysis.bifurcation import (bifurcation, cycle_verdict, final_amplitude, fold_bracket, fold_speed, history,
+                                             limit_cycle_state)
+from vehicle_mbs.mbs.bifurcation import linear_critical_speed, start_speed
+from vehicle_mbs.motion import Constant
 from vehicle_mbs.mbs.nonlinear_contact import profile_table
 from vehicle_mbs.plots.bifurcation import plot_bifurcation
 from vehicle_mbs.results.bifurcation import write_hdf5
@@ -106,7 +108,7 @@ def study(n: int, yd: dict) -> dict:
     if fb.v_persists is not None:
         # is the lowest persisting run a cycle or a slow decay? the same run over LONG[-1] s
         t0 = time.perf_counter()
-        tt, yy, _, _ = history(sc, lambda _t, v=fb.v_persists: v, LONG[-1], initial=state)
+        tt, yy, _, _ = history(sc, Constant(fb.v_persists), LONG[-1], initial=state)
         long = {"amplitude": [final_amplitude(tt[tt <= x + 1e-9], yy[tt <= x + 1e-9], SPAN) for x in LONG],
                 "verdict": cycle_verdict(tt, yy, THRESHOLD * 1e-3, WINDOW, DRIFT, SPAN), "wall": time.perf_counter() - t0}
         # equivalent conicity at the amplitude of that cycle, and the linear critical speed there

@@ -88,7 +88,8 @@ def run(args, scenario) -> dict:
     from tqdm import tqdm
 
     from ..io import save_figure
-    from ..mbs.bifurcation import bifurcation, fold_bracket, limit_cycle_state, on_profiles
+    from ..analysis.bifurcation import bifurcation, fold_bracket, limit_cycle_state
+    from ..mbs.bifurcation import on_profiles
     from ..plots.bifurcation import plot_bifurcation
     from ..results.bifurcation import write_hdf5
 

@@ -61,16 +61,19 @@ class Physics:
     gravity: weight of every body (and the suspension preloads that carry it); normal: 'rigid'
     (wheelset bounce and roll held by constraints, the paper's assumption) or 'elastic' (contact
     stiffness k_r per wheel); gyroscopic: the wheelsets' spin gyroscopic moment; roll_creepage: the
-    wheelset's roll rate in the contact points' velocity (only felt when the roll is free).
+    wheelset's roll rate in the contact points' velocity (only felt when the roll is free); spin:
+    the spin creepage's share of the creep forces on profile contact (False: Kalker's f23 = 0).
     """
 
     gravity: bool = True
     normal: str = "elastic"
     gyroscopic: bool = True
     roll_creepage: bool = True
+    spin: bool = True
 
     def as_dict(self) -> dict:
-        return {"gravity": self.gravity, "normal": self.normal, "gyroscopic": self.gyroscopic, "roll_creepage": self.roll_creepage}
+        return {"gravity": self.gravity, "normal": self.normal, "gyroscopic": self.gyroscopic, "roll_creepage": self.roll_creepage,
+                "spin": self.spin}
 
 
 #: The paper's assumptions (section 3.1): no gravity effects, rigid normal contact, no gyroscopic moment.
@@ -102,12 +105,16 @@ class Vehicle3D:
 
 
 def build(description: VehicleDescription, speed: float, conicity: float, physics: Physics = FULL, k_r: float = 5e8,
-          g: float = 9.81, stroke_mass: float = 0.0, profiles: ProfileSetup | None = None) -> Vehicle3D:
+          g: float = 9.81, stroke_mass: float = 0.0, profiles: ProfileSetup | None = None, motion=None) -> Vehicle3D:
     """Assemble the Exudyn model of `description` running at `speed` [m/s] with equivalent conicity
     `conicity` [-] (conicity contact) or on `profiles` (per-wheel profile contact: physics.normal
-    must be 'elastic'); k_r [N/m] contact stiffness per wheel (elastic conicity contact); g [m/s^2]."""
+    must be 'elastic'); k_r [N/m] contact stiffness per wheel (elastic conicity contact); g [m/s^2];
+    motion: a speed law V(t) of vehicle_mbs.motion for the trolleys and the contact (None: constant
+    `speed`; else `speed` must be its V(0), the bodies' initial velocity)."""
     if profiles is not None and physics.normal != "elastic":
         raise ValueError(f"profile contact has elastic (Hertz) normal contact only, not {physics.normal!r}")
+    if motion is not None and abs(motion(0.0) - speed) > 1e-9 * max(1.0, abs(speed)):
+        raise ValueError(f"speed {speed} m/s is not the speed law's V(0) = {motion(0.0)} m/s")
     start = time.perf_counter()
     d = description
     SC = exu.SystemContainer()
@@ -115,7 +122,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     ground = mbs.AddObject(eii.ObjectGround())
     clock = {"static": False}
 
-    trolleys = Trolleys(speed, clock)
+    trolleys = Trolleys(speed, clock, motion)
 
     bodies = {b.name: b for b in d.bodies}
     nodes, objects, markers = {}, {}, {}
@@ -201,11 +208,12 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         refs = [bodies[w.body].cg for w in ws]
         if profiles is not None:
             contact = ProfileContact(refs, profiles.table, profiles.creep, profiles.friction, [w.spin_inertia for w in ws], speed,
-                                     physics.gyroscopic)
+                                     physics.gyroscopic, physics.spin)
         else:
             contact = ConicityContact(refs, [w.r0 for w in ws], [w.l0 for w in ws], [w.f_xi for w in ws], [w.f_eta for w in ws],
                                       [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r, physics.gyroscopic,
                                       physics.roll_creepage)
+        contact.motion = motion
         mbs.AddObject(eii.ObjectGenericODE2(name="wheel_rail", nodeNumbers=[nodes[w.body] for w in ws], forceUserFunction=contact.force))
     mbs.Assemble()
     labels = [""] * mbs.systemData.ODE2Size()

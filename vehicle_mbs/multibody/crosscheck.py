@@ -41,9 +41,12 @@ def description_of(scenario):
     return from_parameter_set(scenario.vehicle, {"model": yd.model, "k_series": yd.k_series, "c": yd.c, "b": yd.b, **options})
 
 
-def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0):
-    """The 3-D model of `scenario` at `speed` [m/s] (default run.speed), in static equilibrium;
-    stroke_mass [kg] on each Maxwell stroke (builder.STROKE_MASS for time integration)."""
+def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0, motion=None):
+    """The 3-D model of `scenario` at `speed` [m/s] (default run.speed; with a speed law `motion` of
+    vehicle_mbs.motion its V(0)), in static equilibrium; stroke_mass [kg] on each Maxwell stroke
+    (builder.STROKE_MASS for time integration)."""
+    if motion is not None:
+        speed = motion(0.0)
     d = description if description is not None else description_of(scenario)
     wr = scenario.wheel_rail
     d = scaled_creep(d, wr.creep_scale)
@@ -51,7 +54,7 @@ def build_scenario(scenario, physics: Physics, speed: float | None = None, descr
     if wr.contact == "profiles":
         profiles = ProfileSetup(table_from_scenario(scenario), wr.creep, wr.friction)
     model = build(d, scenario.run.speed if speed is None else speed, wr.conicity, physics, k_r=scenario.vehicle.params.k_r,
-                  g=scenario.vehicle.params.g, stroke_mass=stroke_mass, profiles=profiles)
+                  g=scenario.vehicle.params.g, stroke_mass=stroke_mass, profiles=profiles, motion=motion)
     model.state["level"] = equilibrium(model)
     return model
 

@@ -139,17 +139,25 @@ class ProfileContact:
 
     refs (k, 3) [m] centre reference positions (their height is the centred axle height); table: the
     ContactTable of the profile set; creep: a name of profile_kernel.LAW_CODES; friction mu [-];
-    spin_inertia [kg m^2] per wheelset; speed [m/s]; gyroscopic: the spin's gyroscopic moment.
-    The track is set by `set_track`; the static approach of each wheel by `set_static_load`.
+    spin_inertia [kg m^2] per wheelset; speed [m/s]; gyroscopic: the spin's gyroscopic moment;
+    spin: the spin creepage's share of the creep forces (False: f23 = 0 at every point, for
+    switching the term off). The track is set by `set_track`; the static approach of each wheel
+    by `set_static_load`.
     """
 
     normal = "elastic"
 
-    def __init__(self, refs, table, creep: str, friction: float, spin_inertia, speed: float, gyroscopic: bool = True):
+    def __init__(self, refs, table, creep: str, friction: float, spin_inertia, speed: float, gyroscopic: bool = True,
+                 spin: bool = True):
         self.refs = np.asarray(refs, dtype=float)
         self.k = len(self.refs)
         self.table = table
         self.tab = kernel_table(table)
+        self.spin = bool(spin)
+        if not self.spin:
+            f23 = pk.POINT.index("f23")
+            self.tab[:, :, 1 + f23] = 0.0
+            self.tab[:, :, 1 + len(pk.POINT) + f23] = 0.0
         self.y0, self.dy = float(table.y[0]), float(table.y[1] - table.y[0])
         self.law = pk.LAW_CODES.index(creep)
         self.creep, self.mu, self.speed, self.gyroscopic = creep, float(friction), float(speed), bool(gyroscopic)
@@ -165,6 +173,7 @@ class ProfileContact:
             self._fs = (ft._par, ft._perp, ft.radii, ft._lr0, ft._dlr, ft._dims)
         else:
             self._fs = (np.zeros(2), np.zeros(2), np.zeros(2), 0.0, 1.0, np.zeros(7, dtype=np.int64))
+        self.motion = None  # a speed law (vehicle_mbs.motion) that sets `speed` at each call's time, or None
         self._Q = np.zeros(6 * self.k)
         self._wheel = np.zeros((self.k, 2, len(pk.OUT)))
         self.set_track(ideal())
@@ -214,6 +223,8 @@ class ProfileContact:
         """Per wheelset and wheel (k, 2) the outputs of `NAMES` (module docstring; Qz the wheel load Q [N],
         Fy the lateral creep force in the contact plane [N]), y_rel [m] and psi_rel [rad] (k,) of each
         wheelset relative to the track, and the generalised forces Q (k, 6)."""
+        if self.motion is not None:
+            self.speed = self.motion(t)
         self._call(q, qd)
         w = self._wheel
         out = {name: w[:, :, pk.OUT.index(key)].copy() for key, name in NAMES.items()}
@@ -223,5 +234,7 @@ class ProfileContact:
         return out
 
     def force(self, mbs, t, itemNumber, q, qd):
+        if self.motion is not None:
+            self.speed = self.motion(t)
         self._call(q, qd)
         return self._Q.copy()

@@ -3,7 +3,8 @@
 Every body with motions held to the track (builder: the reference body's longitudinal motion, a
 non-spinning wheelset's pitch, the bounce and roll of rigid normal contact, bodies locked to the
 track) has a trolley: a frame that moves along the track centre line (multibody.track) at the
-body's nominal distance s_b(t) = x_b - s_origin + V t, with origin P_b = O(s_b) + R_t(s_b) (0, y_b,
+body's nominal distance s_b(t) = x_b - s_origin + D(t) (D = V t at constant speed, else the
+distance travelled by the speed law, vehicle_mbs.motion), with origin P_b = O(s_b) + R_t(s_b) (0, y_b,
 z_b) (the body's reference centre of gravity carried along the track) and rotation R_t(s_b) =
 Rz(heading) Rx(roll). The body is held to it by Exudyn ObjectJointGeneric between a ground marker and
 the body's centre of gravity, whose offset user function gives the trolley pose (Exudyn applies the
@@ -30,10 +31,11 @@ ROTATIONS = ("roll", "pitch", "yaw")
 
 class Trolleys:
     """The trolley poses of the held bodies on the current track (`track`, set by builder.set_track).
-    speed [m/s]; clock: the builder's dict whose 'static' entry freezes the time at 0."""
+    speed [m/s]; clock: the builder's dict whose 'static' entry freezes the time at 0; motion: a
+    speed law of vehicle_mbs.motion whose distance(t) [m] moves the trolleys (None: speed t)."""
 
-    def __init__(self, speed: float, clock: dict):
-        self.speed, self.clock = float(speed), clock
+    def __init__(self, speed: float, clock: dict, motion=None):
+        self.speed, self.clock, self.motion = float(speed), clock, motion
         self.track = ideal()
         self._rows = np.zeros((6, 0))
         self.refs: list[tuple] = []
@@ -66,7 +68,7 @@ class Trolleys:
     def _pose(self, k: int, t: float):
         x, y, z = self.refs[k]
         tr = self.track
-        s = x - tr.s_origin + self.speed * t
+        s = x - tr.s_origin + (self.speed * t if self.motion is None else self.motion.distance(t))
         if self._rows.shape[1] < 2:
             return [s + tr.s_origin, y, z], [0.0, 0.0, 0.0]
         O = self._O

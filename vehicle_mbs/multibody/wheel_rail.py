@@ -55,6 +55,7 @@ class ConicityContact:
         self.preload = np.zeros((self.k, 2))  # static penetration per wheel [m] set by the builder's levelling
         gamma = math.atan(self.conicity)
         self.sin_g, self.cos_g = math.sin(gamma), math.cos(gamma)
+        self.motion = None  # a speed law (vehicle_mbs.motion) that sets `speed` at each call's time, or None
         self._Q = np.zeros(6 * self.k)
         self._wheel = np.zeros((self.k, 2, 8))
         self.set_track(ideal())
@@ -86,6 +87,8 @@ class ConicityContact:
         F_y [N] (rail frame), the total contact force on the wheel, lateral Y and vertical Qz [N]
         (track frame; with rigid normal contact the constraint's share is not included), the lateral
         position relative to the track y_rel [m] (k,); and the generalised forces Q (k, 6)."""
+        if self.motion is not None:
+            self.speed = self.motion(t)
         self._call(q, qd)
         w = self._wheel
         return {"xi": w[:, :, 0].copy(), "eta": w[:, :, 1].copy(), "N": w[:, :, 2].copy(), "Fx": w[:, :, 3].copy(),
@@ -93,5 +96,7 @@ class ConicityContact:
                 "Q": self._Q.reshape(self.k, 6).copy()}
 
     def force(self, mbs, t, itemNumber, q, qd):
+        if self.motion is not None:
+            self.speed = self.motion(t)
         self._call(q, qd)
         return self._Q.copy()
