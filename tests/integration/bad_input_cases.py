@@ -206,6 +206,7 @@ _SET_CASES = [
     ("modes", "stability.hunting=foo", "stability.hunting"),
     ("info", "title.x=1", "title"),
     ("bifurcation", "wheel_rail.contact=real", "wheel_rail.contact"),
+    ("bifurcation", "run.model=3d", "run.model"),
     ("run", "track.kick=1 kg", "track.kick"),
     ("run", "run.model=3d", "run.model"),
     ("critical-speed", "run.speed=", "run.speed"),

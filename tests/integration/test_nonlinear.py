@@ -64,7 +64,7 @@ def test_profile_run_completes_with_signals(scenario):
 def test_cycle_amplitudes_and_hdf5(tmp_path):
     import h5py
 
-    from vehicle_mbs.mbs.bifurcation import Bifurcation, cycle_amplitudes, final_amplitude
+    from vehicle_mbs.analysis.bifurcation import Bifurcation, cycle_amplitudes, final_amplitude
     from vehicle_mbs.results.bifurcation import write_hdf5
 
     t = np.linspace(0.0, 10.0, 10001)

@@ -2,10 +2,15 @@
 cycle, and the bifurcation diagram (limit-cycle amplitude of wheelset 1 against speed) with
 constant-speed runs, on the real profiles (wheel_rail.contact is set to 'profiles', and a
 saturating creep law is used: the scenario's, or Shen-Hedrick-Elkins if it has linear creep, said
-in the output; mbs.bifurcation.on_profiles):
+in the output; mbs.bifurcation.on_profiles), on the model of run.model as `run` selects it: the
+lateral model or, with run.model = multibody, the 3-D vehicle (vehicle_mbs.analysis.bifurcation):
 
     vehicle-mbs bifurcation --set wheel_rail.creep=shen-hedrick-elkins --speeds 250,300,350 --json
     vehicle-mbs bifurcation --bracket        # + the fold from constant-speed runs on the limit cycle
+    vehicle-mbs bifurcation --set run.model=multibody --bracket   # the same on the 3-D vehicle
+
+A 3-D run that does not complete (a wheelset beyond wheel_rail.flange_clearance, a solver failure)
+ends the command with its message.
 
 The ramp's speed lags the fold (about 10 km/h at 3 km/h per s for the default vehicle,
 validation/bifurcation.md); --bracket removes the lag: constant-speed runs started on the limit
@@ -17,7 +22,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ..errors import ScenarioError
+from ..errors import ScenarioError, VehicleMBSError
 from ..io import check_output, check_plot
 from ..units import parse_quantity
 
@@ -88,7 +93,6 @@ def run(args, scenario) -> dict:
     from tqdm import tqdm
 
     from ..io import save_figure
-    from ..analysis.bifurcation import bifurcation, fold_bracket, limit_cycle_state
     from ..mbs.bifurcation import on_profiles
     from ..plots.bifurcation import plot_bifurcation
     from ..results.bifurcation import write_hdf5
@@ -96,6 +100,33 @@ def run(args, scenario) -> dict:
     sc, creep_note = on_profiles(scenario)
     opts = _options(args)
     bar = tqdm(total=1 + len(opts["speeds"]) + (1 + len(BRACKET_OFFSETS) if args.bracket else 0), unit="run", desc="ramp-down", leave=False)
+    try:
+        result, bracket = _compute(args, sc, opts, bar)
+    except RuntimeError as e:  # a 3-D run that did not complete
+        raise VehicleMBSError(str(e)) from e
+    finally:
+        bar.close()
+    out_dir = Path(scenario.output.directory)
+    h5 = write_hdf5(result, args.output or out_dir / "bifurcation.h5", bracket)
+    summary = {**result.summary(), "hdf5": h5}
+    if creep_note:
+        summary["notes"] = [creep_note, *summary["notes"]]
+    if args.bracket:
+        summary["fold_bracket_kmh"] = None if bracket is None else [None if v is None else round(v * 3.6, 2) for v in (bracket.v_dies, bracket.v_persists)]
+        if bracket is not None:
+            summary["bracket_runs"] = [{"speed_kmh": round(v * 3.6, 2), "final_amplitude_mm": round(a * 1e3, 3), "verdict": d}
+                                       for v, a, d in zip(bracket.speed, bracket.amplitude, bracket.verdict)]
+    if args.plot or scenario.output.plots:
+        fig = plot_bifurcation(result, title=f"bifurcation ({sc.run.model} model) on {sc.wheel_rail.wheel_profile}/{sc.wheel_rail.rail_profile}, "
+                                              f"{sc.wheel_rail.creep} creep, friction {sc.wheel_rail.friction:g}", bracket=bracket)
+        summary["plot"] = save_figure(fig, args.plot or out_dir / "bifurcation.png")
+    return summary
+
+
+def _compute(args, sc, opts, bar):
+    """The ramp-down (and constant-speed runs) and, with --bracket, the fold bracket; (result, bracket or None)."""
+    from ..analysis.bifurcation import bifurcation, fold_bracket, limit_cycle_state
+
     result = bifurcation(sc, **opts, progress=lambda v: (bar.update(), bar.set_description(f"constant {v * 3.6:.0f} km/h")))
     bar.update()
     bracket = None
@@ -114,22 +145,7 @@ def run(args, scenario) -> dict:
             bar.set_description(f"{v * 3.6:.1f} km/h: {verdict}")
 
         bracket = fold_bracket(sc, state, speeds, progress=step)
-    bar.close()
-    out_dir = Path(scenario.output.directory)
-    h5 = write_hdf5(result, args.output or out_dir / "bifurcation.h5", bracket)
-    summary = {**result.summary(), "hdf5": h5}
-    if creep_note:
-        summary["notes"] = [creep_note, *summary["notes"]]
-    if args.bracket:
-        summary["fold_bracket_kmh"] = None if bracket is None else [None if v is None else round(v * 3.6, 2) for v in (bracket.v_dies, bracket.v_persists)]
-        if bracket is not None:
-            summary["bracket_runs"] = [{"speed_kmh": round(v * 3.6, 2), "final_amplitude_mm": round(a * 1e3, 3), "verdict": d}
-                                       for v, a, d in zip(bracket.speed, bracket.amplitude, bracket.verdict)]
-    if args.plot or scenario.output.plots:
-        fig = plot_bifurcation(result, title=f"bifurcation on {sc.wheel_rail.wheel_profile}/{sc.wheel_rail.rail_profile}, "
-                                              f"{sc.wheel_rail.creep} creep, friction {sc.wheel_rail.friction:g}", bracket=bracket)
-        summary["plot"] = save_figure(fig, args.plot or out_dir / "bifurcation.png")
-    return summary
+    return result, bracket
 
 
 def render(r: dict) -> str:
@@ -141,7 +157,7 @@ def render(r: dict) -> str:
 
     v_nl = r["nonlinear_critical_speed_kmh"]
     lines = [
-        f"bifurcation on real profiles ({r['creep']} creep, friction {r['friction']:g}), ramp {r['v_start_kmh']:.0f} -> "
+        f"bifurcation of the {r['model']} model on real profiles ({r['creep']} creep, friction {r['friction']:g}), ramp {r['v_start_kmh']:.0f} -> "
         f"{r['v_end_kmh']:.0f} km/h at {r['rate_kmh_per_s']:g} km/h/s after a {r['kick_mm']:g} mm kick",
         f"  nonlinear critical speed  {kmh(v_nl)} (limit cycle below {r['threshold_mm']:g} mm; "
         f"amplitude at the fold {num(r['amplitude_at_fold_mm'], '.2f')} mm)",
