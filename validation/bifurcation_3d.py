@@ -36,6 +36,8 @@ import numpy as np
 
 from vehicle_mbs.analysis import bifurcation as ab
 from vehicle_mbs.mbs import bifurcation as lateral
+from vehicle_mbs.mbs.nonlinear_contact import profile_table
+from vehicle_mbs.motion import Constant
 from vehicle_mbs.multibody import bifurcation as three_d
 from vehicle_mbs.multibody.builder import FULL, Physics
 from vehicle_mbs.scenario import load_scenario
@@ -50,23 +52,32 @@ LATERAL_RAMP6 = {1: 270.1, 3: 284.0}
 RAMP_START, RAMP_END, RATE, HOLD, KICK = 340.0, 230.0, 6.0, 4.0, 3.0  # km/h, km/h, km/h per s, s, mm
 THRESHOLD = 0.1  # mm
 ABOVE, OFFSETS, DURATION, TOLERANCE = 30.0, (6.0, 12.0, 18.0, 24.0), 10.0, 1.5  # km/h, km/h, s, km/h
+LOAD_RUN = 4.0  # s: the run on the limit cycle whose wheel loads are reported
 WINDOW, SPAN, DRIFT = 3.0, 1.0, 0.02  # s, s, -: the constant-speed verdict (analysis.bifurcation.cycle_verdict)
 STEP = "2 ms"
 MODEL_PATHS = ("vehicle_mbs/multibody", "vehicle_mbs/mbs", "vehicle_mbs/analysis/bifurcation.py", "vehicle_mbs/motion.py",
                "vehicle_mbs/contact")
 CACHE = OUTPUTS / "bifurcation_3d_runs.json"
+#: flange contact shift of the profile set [m] (the lateral model's flange spring starts there)
+FLANGE_SHIFT = profile_table(load_scenario("type2", {"wheel_rail": {"contact": "profiles"}})).y_fL
 
-#: the ramps: name -> (configuration, model, physics switches of the 3-D model or options of the lateral contact)
+#: the ramps: name -> (configuration, model, physics switches of the 3-D model or options of the
+#: lateral contact, start speed [km/h])
 RAMPS = {
-    "3d": (1, "multibody", {}),
-    "lateral": (1, "lateral", {}),
-    "lateral, spin creep off": (1, "lateral", {"spin": False}),
-    "lateral, gravitational stiffness off": (1, "lateral", {"gravity": False}),
-    "3d, spin creep off": (1, "multibody", {"spin": False}),
-    "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}),
-    "3d config 3": (3, "multibody", {}),
-    "lateral config 3": (3, "lateral", {}),
+    "3d": (1, "multibody", {}, RAMP_START),
+    "lateral": (1, "lateral", {}, RAMP_START),
+    "lateral, spin creep off": (1, "lateral", {"spin": False}, RAMP_START),
+    "lateral, spin creep off, from 500 km/h": (1, "lateral", {"spin": False}, 500.0),
+    "lateral, gravitational stiffness off": (1, "lateral", {"gravity": False}, RAMP_START),
+    "3d, spin creep off": (1, "multibody", {"spin": False}, RAMP_START),
+    "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, RAMP_START),
+    "3d config 3": (3, "multibody", {}, RAMP_START),
+    "lateral config 3": (3, "lateral", {}, RAMP_START),
 }
+#: the full-physics ramp each row is compared with
+BASE = {"multibody": {1: "3d", 3: "3d config 3"}, "lateral": {1: "lateral", 3: "lateral config 3"}}
+ORDER = ["3d", "lateral", "lateral, spin creep off", "lateral, gravitational stiffness off", "3d bracket", "3d loads",
+         "3d, spin creep off", "lateral, spin creep off, from 500 km/h", "3d, gyroscopic moment off", "3d config 3", "lateral config 3"]
 
 
 def scenario(n: int, model: str):
@@ -82,10 +93,10 @@ def runs_of(model: str, switches: dict):
 
 
 def ramp(name: str) -> dict:
-    n, model, switches = RAMPS[name]
+    n, model, switches, start = RAMPS[name]
     sc = scenario(n, model)
     t0 = time.perf_counter()
-    r = ab.bifurcation(sc, v_start=RAMP_START / 3.6, v_end=RAMP_END / 3.6, rate=RATE / 3.6, hold=HOLD, kick=KICK * 1e-3,
+    r = ab.bifurcation(sc, v_start=start / 3.6, v_end=RAMP_END / 3.6, rate=RATE / 3.6, hold=HOLD, kick=KICK * 1e-3,
                        threshold=THRESHOLD * 1e-3, runs=runs_of(model, switches))
     wall = time.perf_counter() - t0
     after = r.cycle_t > HOLD
@@ -93,7 +104,8 @@ def ramp(name: str) -> dict:
             "amplitude_at_fold_mm": None if r.amplitude_at_fold is None else r.amplitude_at_fold * 1e3,
             "max_amplitude_hold_mm": float(r.cycle_amplitude[~after].max() * 1e3) if np.any(~after) else None,
             "hunting_frequency_hz": _frequency(r), "wall_s": wall, "simulated_s": float(r.ramp_t[-1]), "notes": r.settings["notes"],
-            "linear_centre_kmh": None if r.v_lin_centre is None else r.v_lin_centre * 3.6}
+            "linear_centre_kmh": None if r.v_lin_centre is None else r.v_lin_centre * 3.6,
+            "cycles_after_hold": int(np.sum(after)), "first_cycle_after_hold_kmh": float(r.cycle_speed[after][0] * 3.6) if np.any(after) else None}
 
 
 def _frequency(r) -> float | None:
@@ -122,6 +134,28 @@ def bracket(v_nl_kmh: float) -> dict:
                      for v, a, d, rt in zip(fb.speed, fb.amplitude, fb.verdict, fb.run_time)]}
 
 
+def loads(v_nl_kmh: float, v_kmh: float) -> dict:
+    """Wheel loads and lateral forces on the 3-D limit cycle at v_kmh (the lowest persisting speed of
+    the bracket): the ramp's state ABOVE km/h above v_nl, then LOAD_RUN s at v_kmh; amplitudes over
+    the last 2 s per wheelset (left wheel; the right one mirrors it)."""
+    sc = scenario(1, "multibody")
+    hist = runs_of("multibody", {})
+    t0 = time.perf_counter()
+    v_top = min(v_nl_kmh + ABOVE, RAMP_START - 1.0)
+    state, _ = ab.limit_cycle_state(sc, v_top / 3.6, RAMP_START / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
+    t, y, _, end = hist(sc, Constant(v_kmh / 3.6), LOAD_RUN, initial=state)
+    rec = end.record
+    last = rec.time >= rec.time[-1] - 2.0
+    Q, Y = rec.wheel_load[last], rec.wheel_lateral_force[last]
+    rows = []
+    for k in range(Q.shape[1]):
+        q = Q[:, k, 0]
+        rows.append({"wheelset": k + 1, "Q_mean_kN": float(q.mean() / 1e3), "dQ_over_Q": float(0.5 * (q.max() - q.min()) / q.mean()),
+                     "Y_amplitude_kN": float(0.5 * (Y[:, k, 0].max() - Y[:, k, 0].min()) / 1e3),
+                     "y_amplitude_mm": float(0.5 * np.ptp(rec.wheelset_y_rel[last, k]) * 1e3)})
+    return {"speed_kmh": v_kmh, "wheelsets": rows, "amplitude_mm": float(ab.final_amplitude(t, y, 2.0) * 1e3), "wall_s": time.perf_counter() - t0}
+
+
 def settings() -> dict:
     return {"ramp": [RAMP_START, RAMP_END, RATE, HOLD, KICK, THRESHOLD, STEP],
             "bracket": [ABOVE, list(OFFSETS), DURATION, TOLERANCE, WINDOW, SPAN, DRIFT]}
@@ -139,47 +173,152 @@ def kmh(v, digits: int = 1) -> str:
     return "-" if v is None else f"{v:.{digits}f}"
 
 
+def _text(doc: str) -> str:
+    """A docstring paragraph with the module's settings filled in."""
+    for name in ("RAMP_START", "RAMP_END", "THRESHOLD", "TOLERANCE", "DURATION", "ABOVE", "RATE", "HOLD", "KICK"):
+        doc = doc.replace(name, f"{globals()[name]:g}")
+    return doc.replace("OFFSETS", "(" + ", ".join(f"{o:g}" for o in OFFSETS) + ")").replace("\n", " ")
+
+
+def resolution(r: dict) -> float | None:
+    """Speed step of one cycle on the ramp [km/h]: v_nl is known to about this."""
+    return None if not r.get("hunting_frequency_hz") else RATE / r["hunting_frequency_hz"]
+
+
+def v_text(r: dict, start: float) -> str:
+    if not r["formed"]:
+        return "no cycle formed"
+    if r["v_nl_kmh"] is None:
+        return f"cycle did not vanish down to {RAMP_END:g}"
+    if r["v_nl_kmh"] > start - 2 * RATE:  # within 2 s of the ramp
+        return f"{r['v_nl_kmh']:.1f} (died right after the hold: no cycle at {start:g})"
+    return f"{r['v_nl_kmh']:.1f}"
+
+
+def shift(done: dict, name: str) -> str | None:
+    """v_nl of ramp `name` minus that of its model's full-physics ramp [km/h] as text: a bound where
+    the cycle did not vanish (< RAMP_END - base) or died right after the hold (> start - base);
+    None if either run is missing or it is the base itself."""
+    n, model, _, start = RAMPS[name]
+    r, base = done.get(name), done.get(BASE[model][n])
+    if r is None or base is None or r is base or base["v_nl_kmh"] is None or not r["formed"]:
+        return None
+    if r["v_nl_kmh"] is None:
+        return f"< {RAMP_END - base['v_nl_kmh']:+.1f}"
+    if r["v_nl_kmh"] > start - 2 * RATE:
+        return f"> {start - base['v_nl_kmh']:+.1f}"
+    return f"{r['v_nl_kmh'] - base['v_nl_kmh']:+.1f}"
+
+
 def report(done: dict, head: str) -> str:
+    paragraphs = __doc__.split("\n\n")
     L = ["# Bifurcation on the 3-D vehicle against the lateral model", "",
-         f"Script `validation/bifurcation_3d.py`, {datetime.date.today()}, commit {head}.", "",
-         __doc__.split("\n\n")[1].replace("\n", " "), "", __doc__.split("\n\n")[2].replace("\n", " "), "",
-         "Model files of the runs (commit): " + ", ".join(sorted({r["commit"] for r in done.values()})) + ".", "",
+         f"Script `validation/bifurcation_3d.py`, {datetime.date.today()}, commit {head}; model files of the runs (commit): "
+         + ", ".join(sorted({r["commit"] for r in done.values()})) + ".", "",
+         _text(paragraphs[1]), "", _text(paragraphs[2]), "",
          "## Speed ramp-down, one term at a time", "",
-         f"Ramp {RAMP_START:g} -> {RAMP_END:g} km/h at {RATE:g} km/h per s after {HOLD:g} s with a {KICK:g} mm kick; "
-         f"v_nl: first cycle below {THRESHOLD:g} mm. Wall: one process on the shared 2-core machine.", "",
-         "| run | configuration | model | switched off | v_nl [km/h] | v_nl - full model [km/h] | A at v_nl + 5 km/h [mm] | "
-         "largest A in the hold [mm] | frequency before the fold [Hz] | simulated [s] | wall [s] |",
+         f"Ramp from the start speed to {RAMP_END:g} km/h at {RATE:g} km/h per s after {HOLD:g} s with a {KICK:g} mm kick; "
+         f"v_nl: first cycle below {THRESHOLD:g} mm after the hold; it is resolved to one cycle's speed step, rate / frequency "
+         f"(about {RATE / 6.5:.1f} km/h at 6.5 Hz), and lags the fold (next section). Shift: v_nl minus the same model's full-physics "
+         "ramp. Wall: one process on the shared 2-core machine (load about 8).", "",
+         "| run | config | model | start [km/h] | v_nl [km/h] | shift [km/h] | A at v_nl + 5 km/h [mm] | largest A in the hold [mm] | "
+         "frequency before the fold [Hz] | simulated [s] | wall [s] |",
          "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for name, (n, model, switches) in RAMPS.items():
+    for name, (n, model, switches, start) in RAMPS.items():
         r = done.get(name)
-        base = done.get("3d" if model == "multibody" and n == 1 else "lateral" if n == 1 else None)
-        off = ", ".join(k for k, v in switches.items() if v is False) or "-"
         if r is None:
-            L.append(f"| {name} | {n} | {model} | {off} | not run | | | | | | |")
+            L.append(f"| {name} | {n} | {model} | {start:g} | not run | | | | | | |")
             continue
-        delta = "-" if base is None or r["v_nl_kmh"] is None or base["v_nl_kmh"] is None or base is r else f"{r['v_nl_kmh'] - base['v_nl_kmh']:+.1f}"
-        v = r["v_nl_kmh"] if r["formed"] else None
-        vtext = kmh(v) if r["formed"] else "no cycle formed"
-        if r["formed"] and v is None:
-            vtext = f"cycle did not vanish down to {RAMP_END:g}"
-        L.append(f"| {name} | {n} | {model} | {off} | {vtext} | {delta} | {kmh(r['amplitude_at_fold_mm'], 3)} | "
-                 f"{kmh(r['max_amplitude_hold_mm'], 2)} | {kmh(r['hunting_frequency_hz'], 2)} | {r['simulated_s']:.1f} | {r['wall_s']:.0f} |")
-    L += ["", f"Lateral model, validation/bifurcation.md: v_nl at 6 km/h per s {LATERAL_RAMP6[1]} (config 1), {LATERAL_RAMP6[3]} km/h "
-          "(config 3) from 1.15 x the linear critical speed after 6 s; fold brackets "
-          f"{LATERAL_FOLD[1][0]}-{LATERAL_FOLD[1][1]} and {LATERAL_FOLD[3][0]}-{LATERAL_FOLD[3][1]} km/h.", ""]
+        d = shift(done, name)
+        L.append(f"| {name} | {n} | {model} | {start:g} | {v_text(r, start)} | {d or '-'} | "
+                 f"{kmh(r['amplitude_at_fold_mm'], 3)} | {kmh(r['max_amplitude_hold_mm'], 2)} | {kmh(r['hunting_frequency_hz'], 2)} | "
+                 f"{r['simulated_s']:.1f} | {r['wall_s']:.0f} |")
+    L += ["", f"Lateral model in validation/bifurcation.md (start 1.15 x the linear critical speed, 506 km/h, 6 s hold): v_nl at "
+          f"6 km/h per s {LATERAL_RAMP6[1]} (config 1) and {LATERAL_RAMP6[3]} km/h (config 3); fold brackets "
+          f"{LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} and {LATERAL_FOLD[3][0]} - {LATERAL_FOLD[3][1]} km/h.", ""]
     b = done.get("3d bracket")
-    L += ["## Fold of the 3-D model, configuration 1, constant-speed runs on the limit cycle", ""]
+    L += ["## Fold of the 3-D model, configuration 1: constant-speed runs on the limit cycle", ""]
     if b is None:
         L.append("Not run.")
     else:
         L += [f"Start state: the 3-D ramp stopped at {b['v_top_kmh']:.1f} km/h (amplitude {b['amplitude_top_mm']:.3f} mm, wall "
-              f"{b['wall_state_s']:.0f} s). Runs of {DURATION:g} s ({2 * DURATION:g} s if undecided); dies: A over the last {SPAN:g} s "
-              f"< {THRESHOLD:g} mm; persists: A at least {1 - DRIFT:g} x A {WINDOW:g} s earlier. Wall {b['wall_s']:.0f} s.", "",
-              f"Bracket: dies at {kmh(b['v_dies_kmh'], 2)} km/h, persists at {kmh(b['v_persists_kmh'], 2)} km/h "
+              f"{b['wall_state_s']:.0f} s). Runs of {DURATION:g} s ({2 * DURATION:g} s if undecided) at v_nl + OFFSETS, then bisection "
+              f"to {TOLERANCE:g} km/h; dies: A over the last {SPAN:g} s < {THRESHOLD:g} mm; persists: A at least {1 - DRIFT:g} x A "
+              f"{WINDOW:g} s earlier (the lateral model's bracket used 30 s runs and a 5 s window: these runs are shorter for the 3-D "
+              f"model's cost). Wall {b['wall_s']:.0f} s.".replace("OFFSETS", "(" + ", ".join(f"{o:g}" for o in OFFSETS) + ") km/h"), "",
+              f"**Bracket: dies at {kmh(b['v_dies_kmh'], 2)} km/h, persists at {kmh(b['v_persists_kmh'], 2)} km/h** "
               f"(lateral model: {LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} km/h).", "",
               "| V [km/h] | run [s] | A, last 1 s [mm] | verdict |", "|---|---|---|---|"]
         L += [f"| {r['speed_kmh']:.2f} | {r['run_s']:.0f} | {r['amplitude_mm']:.3f} | {r['verdict']} |" for r in b["runs"]]
+    ld = done.get("3d loads")
+    L += ["", "## Wheel loads on the 3-D limit cycle near the fold", ""]
+    if ld is None:
+        L.append("Not run.")
+    else:
+        L += [f"{LOAD_RUN:g} s at {ld['speed_kmh']:.2f} km/h (the lowest persisting speed) from the limit-cycle state; amplitudes "
+              f"(max - min)/2 over the last 2 s, left wheels; wheelset 1 amplitude {ld['amplitude_mm']:.3f} mm. Wall {ld['wall_s']:.0f} s.", "",
+              "| wheelset | Q mean [kN] | dQ/Q amplitude | Y amplitude [kN] | y amplitude [mm] |", "|---|---|---|---|---|"]
+        L += [f"| {w['wheelset']} | {w['Q_mean_kN']:.1f} | {w['dQ_over_Q']:.3f} | {w['Y_amplitude_kN']:.2f} | {w['y_amplitude_mm']:.3f} |"
+              for w in ld["wheelsets"]]
+    L += ["", "## Where the differences come from", ""] + explanation(done)
     return "\n".join(L) + "\n"
+
+
+def explanation(done: dict) -> list[str]:
+    """The comparison in sentences, from the runs (missing runs are said)."""
+    out = []
+    d3, dl = done.get("3d"), done.get("lateral")
+    b = done.get("3d bracket")
+    if d3 and dl and d3["v_nl_kmh"] and dl["v_nl_kmh"]:
+        res = max(resolution(d3) or 0.0, resolution(dl) or 0.0)
+        out.append(f"- Same ramp, configuration 1: the 3-D model loses the cycle at {d3['v_nl_kmh']:.1f} km/h, the lateral model at "
+                   f"{dl['v_nl_kmh']:.1f} km/h ({d3['v_nl_kmh'] - dl['v_nl_kmh']:+.1f} km/h; one cycle = {res:.1f} km/h). Hunting "
+                   f"frequency before the fold {kmh(d3['hunting_frequency_hz'], 2)} against {kmh(dl['hunting_frequency_hz'], 2)} Hz, "
+                   f"amplitude 5 km/h above v_nl {kmh(d3['amplitude_at_fold_mm'], 3)} against {kmh(dl['amplitude_at_fold_mm'], 3)} mm: "
+                   f"the same small tread cycle, far from flange contact at {FLANGE_SHIFT * 1e3:.1f} mm, so the flange model (Hertz on the "
+                   "table's flange point in 3-D, the 500 kN/mm spring in the lateral model) plays no part at the fold.")
+    if b and b["v_dies_kmh"] and b["v_persists_kmh"]:
+        mid3, midl = 0.5 * (b["v_dies_kmh"] + b["v_persists_kmh"]), 0.5 * sum(LATERAL_FOLD[1])
+        out.append(f"- Fold without ramp lag: 3-D {b['v_dies_kmh']:.2f} - {b['v_persists_kmh']:.2f} km/h against the lateral model's "
+                   f"{LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} km/h: {mid3 - midl:+.1f} km/h at the middles (3-D bracket width "
+                   f"{b['v_persists_kmh'] - b['v_dies_kmh']:.1f} km/h, {DURATION:g} s runs).")
+    terms = [("spin creepage", "lateral, spin creep off", "3d, spin creep off"),
+             ("gravitational stiffness", "lateral, gravitational stiffness off", None),
+             ("gyroscopic moment", None, "3d, gyroscopic moment off")]
+    for term, lat, three in terms:
+        parts = []
+        for model, name in (("lateral", lat), ("3-D", three)):
+            if name is None:
+                parts.append(f"the {model} model has no switch for it" if model == "3-D" else "the lateral model has no such term")
+                continue
+            r = done.get(name)
+            if r is None:
+                parts.append(f"{model}: not run")
+                continue
+            start = RAMPS[name][3]
+            d = shift(done, name)
+            parts.append(f"{model} with it off: v_nl {v_text(r, start)} km/h" + ("" if d is None else f" (shift {d} km/h)"))
+        out.append(f"- {term.capitalize()}: " + "; ".join(parts) + ".")
+    spin_l = done.get("lateral, spin creep off, from 500 km/h")
+    if spin_l:
+        out.append(f"  The lateral model without spin, from 500 km/h: v_nl {v_text(spin_l, 500.0)} km/h.")
+    out += ["- Spin and gravitational stiffness act against each other on the tread: the normal forces' lateral components "
+            "(gravitational stiffness) centre the wheelset, the spin creep force of the contact angle (f23 phi with phi = -+ sin(delta) "
+            "/ r) pushes it outward; switched off alone each moves the fold by far more than the 3-D model differs from the lateral one. "
+            "In the 3-D model the gravitational stiffness is not a separate term: it is the lateral component of each wheel's Hertz force "
+            "along the rail normal (profile_kernel.py), which has no switch; likewise its spin includes the yaw and roll rates "
+            "(omega . n / V) where the lateral model takes psi' cos(delta) / V -+ sin(delta) / r_c.",
+            "- Normal-load variation: not switchable on the 3-D profile contact. Holding the wheelsets' bounce and roll is rigid "
+            "normal contact, which the profile contact does not have (builder.build refuses it: its normal force is elastic Hertz "
+            "only), and fixing Q per wheel would need a change in the kernel. Measured instead: dQ/Q on the cycle near the fold "
+            "(table above); the creep coefficients scale with N^(2/3) (f11, f22) and N (f23), so a dQ/Q of x changes a wheel's "
+            "creep stiffness by about 2x/3, in antiphase left and right; the lateral model keeps Q static.",
+            "- Contact position: not switchable either. Both models take the contact points' lateral positions from the same table "
+            "(the lateral model's yaw moment uses yc_L, yc_R); the 3-D model applies every force at its point, so the lateral forces "
+            "also roll the wheelset (the load transfer measured in dQ/Q) and the vertical creep components act.",
+            "- Not a single term: the 3-D vehicle has the bodies' vertical, roll and pitch motions and the suspension in 3-D; the "
+            "difference left after the switchable terms is theirs together with the load variation and the contact positions."]
+    return out
 
 
 def main() -> int:
@@ -193,16 +332,17 @@ def main() -> int:
         CACHE.write_text(json.dumps(data, indent=1))
         write_report(__file__, report(done, head))
 
-    order = ["3d", "lateral", "lateral, spin creep off", "lateral, gravitational stiffness off", "3d bracket",
-             "3d, spin creep off", "3d, gyroscopic moment off", "3d config 3", "lateral config 3"]
-    for name in order:
+    for name in ORDER:
         if name in done:
+            continue
+        b = done.get("3d bracket")
+        if name == "3d bracket" and done["3d"]["v_nl_kmh"] is None or name == "3d loads" and (b is None or b["v_persists_kmh"] is None):
             continue
         print(name, flush=True)
         if name == "3d bracket":
-            if done["3d"]["v_nl_kmh"] is None:
-                continue
             done[name] = bracket(done["3d"]["v_nl_kmh"])
+        elif name == "3d loads":
+            done[name] = loads(done["3d"]["v_nl_kmh"], b["v_persists_kmh"])
         else:
             done[name] = ramp(name)
         done[name]["commit"] = commit

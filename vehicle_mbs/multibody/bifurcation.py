@@ -31,11 +31,13 @@ SAMPLE_RATE = 200.0
 @dataclass(frozen=True)
 class SavedState:
     """The end of a 3-D run: ODE2 coordinates q and velocities qd (longitudinal ones shifted back by
-    the distance travelled, module docstring) and the speed V [m/s] there."""
+    the distance travelled, module docstring) and the speed V [m/s] there; record: the run's
+    simulate.Record (wheel loads, lateral forces, all coordinates)."""
 
     q: np.ndarray
     qd: np.ndarray
     speed: float
+    record: object = None
 
 
 def history(scenario, speed_of, duration: float, kick: float = 0.0, initial: SavedState | None = None, physics: Physics = FULL):
@@ -65,5 +67,5 @@ def history(scenario, speed_of, duration: float, kick: float = 0.0, initial: Sav
     q, qd = np.array(sd.GetODE2Coordinates()), np.array(sd.GetODE2Coordinates_t())
     q[longitudinal] -= speed_of.distance(end)
     y = rec.series(f"{leading_wheelset(model)}.y")
-    return rec.time, y, np.array([speed_of(t) for t in rec.time]), SavedState(q, qd, float(speed_of(end)))
+    return rec.time, y, np.array([speed_of(t) for t in rec.time]), SavedState(q, qd, float(speed_of(end)), rec)
 
