@@ -70,6 +70,7 @@ RAMPS = {
     "lateral, spin creep off, from 500 km/h": (1, "lateral", {"spin": False}, 500.0),
     "lateral, gravitational stiffness off": (1, "lateral", {"gravity": False}, RAMP_START),
     "3d, spin creep off": (1, "multibody", {"spin": False}, RAMP_START),
+    "3d, spin creep off, from 500 km/h": (1, "multibody", {"spin": False}, 500.0),
     "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, RAMP_START),
     "3d config 3": (3, "multibody", {}, RAMP_START),
     "lateral config 3": (3, "lateral", {}, RAMP_START),
@@ -77,7 +78,8 @@ RAMPS = {
 #: the full-physics ramp each row is compared with
 BASE = {"multibody": {1: "3d", 3: "3d config 3"}, "lateral": {1: "lateral", 3: "lateral config 3"}}
 ORDER = ["3d", "lateral", "lateral, spin creep off", "lateral, gravitational stiffness off", "3d bracket", "3d loads",
-         "3d, spin creep off", "lateral, spin creep off, from 500 km/h", "3d, gyroscopic moment off", "3d config 3", "lateral config 3"]
+         "3d, spin creep off", "lateral, spin creep off, from 500 km/h", "3d, gyroscopic moment off", "3d config 3", "lateral config 3",
+         "3d, spin creep off, from 500 km/h"]
 
 
 def scenario(n: int, model: str):
@@ -96,8 +98,11 @@ def ramp(name: str) -> dict:
     n, model, switches, start = RAMPS[name]
     sc = scenario(n, model)
     t0 = time.perf_counter()
-    r = ab.bifurcation(sc, v_start=start / 3.6, v_end=RAMP_END / 3.6, rate=RATE / 3.6, hold=HOLD, kick=KICK * 1e-3,
-                       threshold=THRESHOLD * 1e-3, runs=runs_of(model, switches))
+    try:
+        r = ab.bifurcation(sc, v_start=start / 3.6, v_end=RAMP_END / 3.6, rate=RATE / 3.6, hold=HOLD, kick=KICK * 1e-3,
+                           threshold=THRESHOLD * 1e-3, runs=runs_of(model, switches))
+    except RuntimeError as e:  # a 3-D run that did not complete (e.g. a wheelset beyond the flange clearance)
+        return {"failed": str(e), "wall_s": time.perf_counter() - t0}
     wall = time.perf_counter() - t0
     after = r.cycle_t > HOLD
     return {"v_nl_kmh": None if r.v_nl is None or not np.isfinite(r.v_nl) else r.v_nl * 3.6, "formed": bool(r.v_nl is None or np.isfinite(r.v_nl)),
@@ -186,12 +191,14 @@ def resolution(r: dict) -> float | None:
 
 
 def v_text(r: dict, start: float) -> str:
+    if "failed" in r:
+        return f"did not complete ({r['failed']})"
     if not r["formed"]:
         return "no cycle formed"
     if r["v_nl_kmh"] is None:
         return f"cycle did not vanish down to {RAMP_END:g}"
     if r["v_nl_kmh"] > start - 2 * RATE:  # within 2 s of the ramp
-        return f"{r['v_nl_kmh']:.1f} (died right after the hold: no cycle at {start:g})"
+        return f"{r['v_nl_kmh']:.1f} (died right after the hold: no cycle at {start:g} from the kick)"
     return f"{r['v_nl_kmh']:.1f}"
 
 
@@ -201,7 +208,7 @@ def shift(done: dict, name: str) -> str | None:
     None if either run is missing or it is the base itself."""
     n, model, _, start = RAMPS[name]
     r, base = done.get(name), done.get(BASE[model][n])
-    if r is None or base is None or r is base or base["v_nl_kmh"] is None or not r["formed"]:
+    if r is None or base is None or r is base or "failed" in r or base["v_nl_kmh"] is None or not r["formed"]:
         return None
     if r["v_nl_kmh"] is None:
         return f"< {RAMP_END - base['v_nl_kmh']:+.1f}"
@@ -228,6 +235,9 @@ def report(done: dict, head: str) -> str:
         r = done.get(name)
         if r is None:
             L.append(f"| {name} | {n} | {model} | {start:g} | not run | | | | | | |")
+            continue
+        if "failed" in r:
+            L.append(f"| {name} | {n} | {model} | {start:g} | did not complete: {r['failed']} | | | | | | {r['wall_s']:.0f} |")
             continue
         d = shift(done, name)
         L.append(f"| {name} | {n} | {model} | {start:g} | {v_text(r, start)} | {d or '-'} | "
@@ -299,20 +309,26 @@ def explanation(done: dict) -> list[str]:
             d = shift(done, name)
             parts.append(f"{model} with it off: v_nl {v_text(r, start)} km/h" + ("" if d is None else f" (shift {d} km/h)"))
         out.append(f"- {term.capitalize()}: " + "; ".join(parts) + ".")
-    spin_l = done.get("lateral, spin creep off, from 500 km/h")
-    if spin_l:
-        out.append(f"  The lateral model without spin, from 500 km/h: v_nl {v_text(spin_l, 500.0)} km/h.")
+    for model, name in (("lateral", "lateral, spin creep off, from 500 km/h"), ("3-D", "3d, spin creep off, from 500 km/h")):
+        if done.get(name):
+            d = shift(done, name)
+            out.append(f"  The {model} model without spin, from 500 km/h: v_nl {v_text(done[name], 500.0)} km/h"
+                       + ("" if d is None else f" (shift {d} km/h)") + ".")
     out += ["- Spin and gravitational stiffness act against each other on the tread: the normal forces' lateral components "
             "(gravitational stiffness) centre the wheelset, the spin creep force of the contact angle (f23 phi with phi = -+ sin(delta) "
-            "/ r) pushes it outward; switched off alone each moves the fold by far more than the 3-D model differs from the lateral one. "
-            "In the 3-D model the gravitational stiffness is not a separate term: it is the lateral component of each wheel's Hertz force "
+            "/ r) pushes it outward; in the lateral model switching off the spin raises v_nl above the start speed and switching off "
+            "the gravitational stiffness keeps the cycle down to the ramp's end (bounds in the table), both more than the 3-D model "
+            "differs from the lateral one. In the 3-D model the gravitational stiffness is not a separate term: it is the lateral component of each wheel's Hertz force "
             "along the rail normal (profile_kernel.py), which has no switch; likewise its spin includes the yaw and roll rates "
             "(omega . n / V) where the lateral model takes psi' cos(delta) / V -+ sin(delta) / r_c.",
             "- Normal-load variation: not switchable on the 3-D profile contact. Holding the wheelsets' bounce and roll is rigid "
             "normal contact, which the profile contact does not have (builder.build refuses it: its normal force is elastic Hertz "
             "only), and fixing Q per wheel would need a change in the kernel. Measured instead: dQ/Q on the cycle near the fold "
             "(table above); the creep coefficients scale with N^(2/3) (f11, f22) and N (f23), so a dQ/Q of x changes a wheel's "
-            "creep stiffness by about 2x/3, in antiphase left and right; the lateral model keeps Q static.",
+            "creep stiffness by about 2x/3, in antiphase left and right; the lateral model keeps Q static. The cycle near the fold "
+            "crosses the jump of the tread contact point at y = 0.25 mm (S1002/60E1: the tread's secondary minima for |y| < 0.4 mm "
+            "are left to the primary point; docs/vehicle-description.md, 'Profile contact'), where the rigid rise steps and the "
+            "elastic contact's load with it; the lateral model sees the same geometry step with static loads.",
             "- Contact position: not switchable either. Both models take the contact points' lateral positions from the same table "
             "(the lateral model's yaw moment uses yc_L, yc_R); the 3-D model applies every force at its point, so the lateral forces "
             "also roll the wheelset (the load transfer measured in dQ/Q) and the vertical creep components act.",
