@@ -49,6 +49,8 @@ CONFIGS = {1: {"k_series": 5e6, "c": 1e6, "b": 0.0}, 3: {"k_series": 5e6, "c": 1
 #: the lateral model's fold brackets and 6 km/h/s ramp v_nl [km/h] (validation/bifurcation.md, commit 7232f9d)
 LATERAL_FOLD = {1: (287.2, 287.6), 3: (302.3, 302.7)}
 LATERAL_RAMP6 = {1: 270.1, 3: 284.0}
+#: linear critical speed [km/h] of the 3-D model on the profiles, default vehicle = configuration 3 (validation/contact_3d.md)
+LINEAR_3D = {3: 468.4}
 RAMP_START, RAMP_END, RATE, HOLD, KICK = 340.0, 230.0, 6.0, 4.0, 3.0  # km/h, km/h, km/h per s, s, mm
 THRESHOLD = 0.1  # mm
 ABOVE, OFFSETS, DURATION, TOLERANCE = 30.0, (6.0, 12.0, 18.0, 24.0), 10.0, 1.5  # km/h, km/h, s, km/h
@@ -292,6 +294,13 @@ def explanation(done: dict) -> list[str]:
         out.append(f"- Fold without ramp lag: 3-D {b['v_dies_kmh']:.2f} - {b['v_persists_kmh']:.2f} km/h against the lateral model's "
                    f"{LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} km/h: {mid3 - midl:+.1f} km/h at the middles (3-D bracket width "
                    f"{b['v_persists_kmh'] - b['v_dies_kmh']:.1f} km/h, {DURATION:g} s runs).")
+    c3, l3 = done.get("3d config 3"), done.get("lateral config 3")
+    if c3 and l3 and c3["v_nl_kmh"] and l3["v_nl_kmh"]:
+        out.append(f"- Configuration 3, same ramp: 3-D {c3['v_nl_kmh']:.1f}, lateral {l3['v_nl_kmh']:.1f} km/h "
+                   f"({c3['v_nl_kmh'] - l3['v_nl_kmh']:+.1f} km/h). Linearly the 3-D model is the more stable one: its linear critical "
+                   f"speed on the profiles is {LINEAR_3D[3]} km/h (validation/contact_3d.md) against the lateral model's eigen model "
+                   f"at the centre conicity {l3['linear_centre_kmh']:.1f} km/h; so its lower fold comes from the amplitude-dependent part "
+                   "of the contact at the cycle's sub-millimetre amplitudes, not from the centred linearisation.")
     terms = [("spin creepage", "lateral, spin creep off", "3d, spin creep off"),
              ("gravitational stiffness", "lateral, gravitational stiffness off", None),
              ("gyroscopic moment", None, "3d, gyroscopic moment off")]
