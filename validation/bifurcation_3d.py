@@ -323,6 +323,21 @@ def explanation(done: dict) -> list[str]:
             d = shift(done, name)
             out.append(f"  The {model} model without spin, from 500 km/h: v_nl {v_text(done[name], 500.0)} km/h"
                        + ("" if d is None else f" (shift {d} km/h)") + ".")
+    ld = done.get("3d loads")
+    load_text = "(not run)"
+    if ld:
+        w = max(ld["wheelsets"], key=lambda w: w["dQ_over_Q"])
+        load_text = (f"at {ld['speed_kmh']:.1f} km/h wheelset {w['wheelset']} has dQ/Q = {w['dQ_over_Q']:.2f} on a "
+                     f"{w['y_amplitude_mm']:.2f} mm cycle (Q {w['Q_mean_kN']:.0f} kN +- {w['dQ_over_Q'] * w['Q_mean_kN']:.0f} kN), "
+                     f"2/3 of it = {2 / 3 * w['dQ_over_Q']:.2f} in creep stiffness")
+    roll_text = ""
+    if ld:
+        p = scenario(1, "multibody").vehicle.params
+        w = max(ld["wheelsets"], key=lambda w: w["dQ_over_Q"])
+        transfer = w["Y_amplitude_kN"] * p.r_0 / (2 * p.l_0)
+        roll_text = (f"That roll moment moves little load: Y r_0 / (2 l_0) = {transfer:.1f} kN on wheelset {w['wheelset']} against its "
+                     f"{w['dQ_over_Q'] * w['Q_mean_kN']:.0f} kN of dQ, so it comes from the wheelset's bounce and roll on the contact "
+                     "stiffness as the rigid rise and roll change with y (the rise step above), not from a load transfer.")
     out += ["- Spin and gravitational stiffness act against each other on the tread: the normal forces' lateral components "
             "(gravitational stiffness) centre the wheelset, the spin creep force of the contact angle (f23 phi with phi = -+ sin(delta) "
             "/ r) pushes it outward; in the lateral model switching off the spin raises v_nl above the start speed and switching off "
@@ -332,15 +347,15 @@ def explanation(done: dict) -> list[str]:
             "(omega . n / V) where the lateral model takes psi' cos(delta) / V -+ sin(delta) / r_c.",
             "- Normal-load variation: not switchable on the 3-D profile contact. Holding the wheelsets' bounce and roll is rigid "
             "normal contact, which the profile contact does not have (builder.build refuses it: its normal force is elastic Hertz "
-            "only), and fixing Q per wheel would need a change in the kernel. Measured instead: dQ/Q on the cycle near the fold "
-            "(table above); the creep coefficients scale with N^(2/3) (f11, f22) and N (f23), so a dQ/Q of x changes a wheel's "
+            "only), and fixing Q per wheel would need a change in the kernel. Measured instead on the cycle near the fold: "
+            + load_text + "; the creep coefficients scale with N^(2/3) (f11, f22) and N (f23), so a dQ/Q of x changes a wheel's "
             "creep stiffness by about 2x/3, in antiphase left and right; the lateral model keeps Q static. The cycle near the fold "
             "crosses the jump of the tread contact point at y = 0.25 mm (S1002/60E1: the tread's secondary minima for |y| < 0.4 mm "
             "are left to the primary point; docs/vehicle-description.md, 'Profile contact'), where the rigid rise steps and the "
             "elastic contact's load with it; the lateral model sees the same geometry step with static loads.",
             "- Contact position: not switchable either. Both models take the contact points' lateral positions from the same table "
             "(the lateral model's yaw moment uses yc_L, yc_R); the 3-D model applies every force at its point, so the lateral forces "
-            "also roll the wheelset (the load transfer measured in dQ/Q) and the vertical creep components act.",
+            "also roll the wheelset and the vertical creep components act. " + roll_text,
             "- Not a single term: the 3-D vehicle has the bodies' vertical, roll and pitch motions and the suspension in 3-D; the "
             "difference left after the switchable terms is theirs together with the load variation and the contact positions."]
     return out
