@@ -225,6 +225,11 @@ def report(done: dict, head: str) -> str:
          f"Script `validation/bifurcation_3d.py`, {datetime.date.today()}, commit {head}; model files of the runs (commit): "
          + ", ".join(sorted({r["commit"] for r in done.values()})) + ".", "",
          _text(paragraphs[1]), "", _text(paragraphs[2]), "",
+         "Tolerances: the two models differ in their physics, so their difference has no pass/fail bound; what the numbers "
+         f"resolve: a ramp's v_nl to one cycle (rate / frequency, about {RATE / 6.5:.1f} km/h), a fold bracket to its width "
+         f"(bisection to {TOLERANCE:g} km/h; a verdict from {DURATION:g} s runs), a restart from a saved state reproduces the "
+         "continuous run to 1e-7 m (tests/integration/test_bifurcation_3d.py). Sources of the lateral-model numbers: "
+         "validation/bifurcation.md.", "",
          "## Speed ramp-down, one term at a time", "",
          f"Ramp from the start speed to {RAMP_END:g} km/h at {RATE:g} km/h per s after {HOLD:g} s with a {KICK:g} mm kick; "
          f"v_nl: first cycle below {THRESHOLD:g} mm after the hold; it is resolved to one cycle's speed step, rate / frequency "
