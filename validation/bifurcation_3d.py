@@ -328,6 +328,14 @@ def explanation(done: dict) -> list[str]:
             d = shift(done, name)
             out.append(f"  The {model} model without spin, from 500 km/h: v_nl {v_text(done[name], 500.0)} km/h"
                        + ("" if d is None else f" (shift {d} km/h)") + ".")
+    s_l, s_3 = done.get("lateral, spin creep off, from 500 km/h"), done.get("3d, spin creep off, from 500 km/h")
+    if s_l and s_3 and d3 and dl and all(r.get("v_nl_kmh") for r in (s_l, s_3, d3, dl)):
+        with_spin, without = d3["v_nl_kmh"] - dl["v_nl_kmh"], s_3["v_nl_kmh"] - s_l["v_nl_kmh"]
+        out.append(f"  Without spin the 3-D model lies {without:+.1f} km/h from the lateral one (with spin {with_spin:+.1f} km/h, same "
+                   f"rate): the spin creep, whose 3-D form includes the roll and yaw rates, accounts for {with_spin - without:+.1f} km/h "
+                   f"of the ramp difference, the rest ({without:+.1f} km/h) lies in terms that cannot be switched (below). The cycles "
+                   f"without spin differ from those with it ({kmh(s_3['hunting_frequency_hz'], 1)} Hz against "
+                   f"{kmh(d3['hunting_frequency_hz'], 1)} Hz), so this split is indicative.")
     ld = done.get("3d loads")
     load_text = "(not run)"
     if ld:
