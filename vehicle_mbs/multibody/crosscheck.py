@@ -35,16 +35,46 @@ MIN_HUNTING_MAC = 0.999
 
 
 def description_of(scenario):
-    """The scenario's vehicle description, with the scenario's yaw damper values."""
+    """The scenario's vehicle description: its vehicle file ([vehicle] file, the scenario's given
+    [yaw_damper] keys applied when it was read), or the preset's with the scenario's yaw damper values."""
+    if scenario.description is not None:
+        return scenario.description
     yd = scenario.yaw_damper
     options = {k: getattr(yd, k) for k in ("blow_off_force", "blow_off_ratio", "stroke_limit", "stop_stiffness")}
     return from_parameter_set(scenario.vehicle, {"model": yd.model, "k_series": yd.k_series, "c": yd.c, "b": yd.b, **options})
 
 
-def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0, motion=None):
+def check_comparable(scenario) -> None:
+    """For a scenario with a vehicle file: ScenarioError (key vehicle.file) unless its modes can be
+    compared with the eigen model of the parameter set (vehicle.preset): the file must hold every
+    body and yaw damper of the eigen model under the names `vehicle export` writes, and be
+    left-right symmetric (the lateral block is its antisymmetric part)."""
+    from ..errors import ScenarioError
+    from ..layout import build_layout
+    from .linearize import _mirror_partners
+
+    d = scenario.description
+    if d is None:
+        return
+    names = {b.name for b in d.bodies} | {e.name for e in d.elements if e.kind == "yaw_damper"}
+    owners = dict.fromkeys(label.split(".")[0] for label in build_layout(scenario.vehicle.params, scenario.yaw_damper.model).dofs)
+    missing = [o for o in owners if o not in names]
+    if missing:
+        raise ScenarioError(f"{scenario.vehicle_file!r} lacks {', '.join(missing)}; allowed: a file with the bodies and yaw dampers of "
+                            f"the eigen model of preset {scenario.vehicle.name} (the names `vehicle export` writes), whose modes the "
+                            "cross-check maps onto that model's coordinates", scenario.source, "vehicle.file")
+    try:
+        _mirror_partners(d)
+    except ValueError as e:
+        raise ScenarioError(f"{scenario.vehicle_file!r}: {e}", scenario.source, "vehicle.file") from None
+
+
+def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0, table=None,
+                   motion=None):
     """The 3-D model of `scenario` at `speed` [m/s] (default run.speed; with a speed law `motion` of
     vehicle_mbs.motion its V(0)), in static equilibrium; stroke_mass [kg] on each Maxwell stroke
-    (builder.STROKE_MASS for time integration)."""
+    (builder.STROKE_MASS for time integration); table: a contact table replacing the scenario's
+    profiles' (wheel_rail.contact = 'profiles')."""
     if motion is not None:
         speed = motion(0.0)
     d = description if description is not None else description_of(scenario)
@@ -52,7 +82,7 @@ def build_scenario(scenario, physics: Physics, speed: float | None = None, descr
     d = scaled_creep(d, wr.creep_scale)
     profiles = None
     if wr.contact == "profiles":
-        profiles = ProfileSetup(table_from_scenario(scenario), wr.creep, wr.friction)
+        profiles = ProfileSetup(table_from_scenario(scenario) if table is None else table, wr.creep, wr.friction)
     model = build(d, scenario.run.speed if speed is None else speed, wr.conicity, physics, k_r=scenario.vehicle.params.k_r,
                   g=scenario.vehicle.params.g, stroke_mass=stroke_mass, profiles=profiles, motion=motion)
     model.state["level"] = equilibrium(model)
@@ -170,24 +200,25 @@ TERMS = {
 }
 
 
-def hunting_3d(scenario, physics: Physics, speed: float, lm: LinearModel | None = None):
-    """(hunting eigenvalue [1/s] or None, lateral-vertical coupling [-]) of the 3-D model at speed [m/s]."""
+def hunting_3d(scenario, physics: Physics, speed: float, lm: LinearModel | None = None, **build):
+    """(hunting eigenvalue [1/s] or None, lateral-vertical coupling [-]) of the 3-D model at speed [m/s]
+    (`build`: further arguments of build_scenario)."""
     lm = lm or LinearModel.from_scenario(scenario)
-    model = build_scenario(scenario, physics, speed)
+    model = build_scenario(scenario, physics, speed, **build)
     s, shapes, coupling = lateral_eigen(model)
     st = scenario.stability
     h = hunting_of(model, lm, s, shapes, st.max_frequency, st.hunting)
     return (None if h is None else complex(s[h])), coupling
 
 
-def critical_speed_3d(scenario, physics: Physics, lm=None, points: int = 12, tol_kmh: float = 0.1):
+def critical_speed_3d(scenario, physics: Physics, lm=None, points: int = 12, tol_kmh: float = 0.1, **build):
     """Lowest speed [m/s] at which the 3-D model's hunting zeta reaches 0 (None: stable up to
-    stability.speed_max): a grid of `points` speeds, then Brent's method."""
+    stability.speed_max): a grid of `points` speeds, then Brent's method (`build`: as hunting_3d)."""
     lm = lm or LinearModel.from_scenario(scenario)
     st = scenario.stability
 
     def zeta(v):
-        s, _ = hunting_3d(scenario, physics, v, lm)
+        s, _ = hunting_3d(scenario, physics, v, lm, **build)
         return -1.0 if s is None else s.real / abs(s)
 
     grid = np.linspace(st.speed_min, st.speed_max, points)
