@@ -9,7 +9,7 @@ the lateral model (vehicle_mbs.mbs: wheelsets with lateral displacement and yaw,
 flange spring) run the same speed ramp-down: RAMP_START km/h held HOLD s after a KICK mm kick of the
 leading wheelset, then RATE km/h per s down to RAMP_END km/h, step 2 ms. v_nl is the speed of the
 first cycle after the hold with an amplitude below THRESHOLD mm (vehicle_mbs.analysis.bifurcation;
-the ramp lags the fold, by 17 km/h at 6 km/h per s for the lateral model). The 3-D fold is then
+the ramp lags the fold: by 17 km/h at 6 km/h per s for the lateral model, validation/bifurcation.md). The 3-D fold is then
 bracketed by constant-speed runs of DURATION s started on the limit cycle (the ramp's state
 ABOVE km/h above its v_nl), at v_nl + OFFSETS, then bisection to TOLERANCE km/h.
 
