@@ -10,8 +10,7 @@
   wheelset's bounce and roll at the design track's: vertical level, cross level and the wheelset
   drop of a gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static
   value); alignment acts, and a gauge deviation only through the rolling radii in the longitudinal
-  creepages (with the spin held at V/r0 a wider gauge brakes every wheel: a defect, see
-  docs/vehicle-description.md).
+  creepages (the conicity contact's spin follows the mean radius: no net braking).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
   rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
   builder.STROKE_MASS so that initial accelerations are consistent.
@@ -121,14 +120,15 @@ def settings(duration: float, step: float, spectral_radius: float = 0.9, relativ
 
 
 def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 200.0, kick: float = 0.0, clearance: float = 0.016,
-             integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None) -> Record:
+             integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None,
+             relative_tolerance: float = 1e-6) -> Record:
     """Integrate `model` (a builder.Vehicle3D in equilibrium) over `duration` [s] at `step` [s].
 
     kick [m]: initial lateral displacement of the leading wheelset (on elastic contact with the rise
     and roll of rigid contact at that shift, `contact.kick_pose`, so that the wheel loads start
     nearly unchanged); clearance [m]: a wheelset further
     than this from the track centre line stops the run as diverged; progress(k, n): called every
-    few hundred steps.
+    few hundred steps; relative_tolerance [-]: Newton's (`settings`).
     """
     mbs = model.mbs
     q0 = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Initial))
@@ -141,7 +141,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             q0[model.index[f"{lead}.z"]] += rise
             q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
-    s = settings(duration, step, spectral_radius)
+    s = settings(duration, step, spectral_radius, relative_tolerance)
     n_steps = int(s.timeIntegration.numberOfSteps)
     stride = max(1, int(round(1.0 / (sample_rate * step))))
     n = len(model.labels)
