@@ -69,10 +69,14 @@ def check_comparable(scenario) -> None:
         raise ScenarioError(f"{scenario.vehicle_file!r}: {e}", scenario.source, "vehicle.file") from None
 
 
-def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0, table=None):
-    """The 3-D model of `scenario` at `speed` [m/s] (default run.speed), in static equilibrium;
-    stroke_mass [kg] on each Maxwell stroke (builder.STROKE_MASS for time integration); table: a
-    contact table replacing the scenario's profiles' (wheel_rail.contact = 'profiles')."""
+def build_scenario(scenario, physics: Physics, speed: float | None = None, description=None, stroke_mass: float = 0.0, table=None,
+                   motion=None):
+    """The 3-D model of `scenario` at `speed` [m/s] (default run.speed; with a speed law `motion` of
+    vehicle_mbs.motion its V(0)), in static equilibrium; stroke_mass [kg] on each Maxwell stroke
+    (builder.STROKE_MASS for time integration); table: a contact table replacing the scenario's
+    profiles' (wheel_rail.contact = 'profiles')."""
+    if motion is not None:
+        speed = motion(0.0)
     d = description if description is not None else description_of(scenario)
     wr = scenario.wheel_rail
     d = scaled_creep(d, wr.creep_scale)
@@ -80,7 +84,7 @@ def build_scenario(scenario, physics: Physics, speed: float | None = None, descr
     if wr.contact == "profiles":
         profiles = ProfileSetup(table_from_scenario(scenario) if table is None else table, wr.creep, wr.friction)
     model = build(d, scenario.run.speed if speed is None else speed, wr.conicity, physics, k_r=scenario.vehicle.params.k_r,
-                  g=scenario.vehicle.params.g, stroke_mass=stroke_mass, profiles=profiles)
+                  g=scenario.vehicle.params.g, stroke_mass=stroke_mass, profiles=profiles, motion=motion)
     model.state["level"] = equilibrium(model)
     return model
 
