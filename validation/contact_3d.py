@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from vehicle_mbs.analysis.acceptance import nadal_limit
-from vehicle_mbs.contact.geometry import table_from_scenario
+from vehicle_mbs.contact.geometry import static_wheel_load, table_from_scenario
 from vehicle_mbs.linear.assembly import LinearModel
 from vehicle_mbs.linear.stability import critical_speed
 from vehicle_mbs.multibody.builder import FULL
@@ -56,8 +56,7 @@ def force_balance(sc) -> tuple[list, bool]:
     qd = np.asarray(model.mbs.systemData.GetODE2Coordinates_t())
     cols = model.state["contact_columns"]
     out = model.contact.evaluate(0.0, q[cols], qd[cols])
-    p = sc.vehicle.params
-    weight = (p.m_c + 2 * p.m_f + 4 * (p.m_m + p.m_w)) * p.g
+    weight = 8 * static_wheel_load(sc.vehicle.params)
     total = float(out["Qz"].sum())
     ok = abs(total - weight) / weight < 1e-6 and np.allclose(out["Qz"][:, 0], out["Qz"][:, 1], rtol=1e-9)
     lines = ["| wheelset | Q left [kN] | Q right [kN] | N tread [kN] | N second point [kN] |", "|---|---|---|---|---|"]
@@ -142,7 +141,7 @@ def nadal(sc) -> tuple[list, bool]:
         d = float(o["delta"][0, 0])
         lim = nadal_limit(d, mu)
         NA, NB = o["N_A"][0, 0], o["N_B"][0, 0]
-        tread, flange = (NA, NB) if o["yc"][0, 0] > 0.0 and NA < NB else (min(NA, NB), max(NA, NB))
+        tread, flange = min(NA, NB), max(NA, NB)
         ratios.append(Y / Q / lim)
         lines.append(f"| {mrad:g} | {tread / 1e3:.2f} | {flange / 1e3:.2f} | {d:.3f} | {Y / Q:.3f} | {lim:.3f} | {Y / Q / lim:.3f} |")
     ok0 = abs(yq0 / np.tan(d0) - 1.0) < 1e-3

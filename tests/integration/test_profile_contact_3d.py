@@ -4,7 +4,7 @@ symmetry, continuity across the tread-to-flange transition, saturation of the cr
 import numpy as np
 import pytest
 
-from vehicle_mbs.contact.geometry import table_from_scenario
+from vehicle_mbs.contact.geometry import static_wheel_load, table_from_scenario
 from vehicle_mbs.multibody.builder import FULL
 from vehicle_mbs.multibody.crosscheck import build_scenario
 from vehicle_mbs.multibody.profile_contact import ProfileContact
@@ -42,8 +42,7 @@ def test_the_wheels_carry_the_weight_at_rest(sc):
     qd = np.asarray(model.mbs.systemData.GetODE2Coordinates_t())
     cols = model.state["contact_columns"]
     out = model.contact.evaluate(0.0, q[cols], qd[cols])
-    p = sc.vehicle.params
-    weight = (p.m_c + 2 * p.m_f + 4 * (p.m_m + p.m_w)) * p.g
+    weight = 8 * static_wheel_load(sc.vehicle.params)
     assert abs(out["Qz"].sum() - weight) / weight < 1e-6
     assert np.allclose(out["Qz"][:, 0], out["Qz"][:, 1], rtol=1e-9)
     assert np.allclose(out["Y"][:, 0], -out["Y"][:, 1], rtol=1e-9)

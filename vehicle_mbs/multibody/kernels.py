@@ -301,6 +301,39 @@ def _to_track(Rt, x, out):
 
 
 @njit(cache=True)
+def _wheelset_in_track(rows, s0, ds, s_origin, s_last, k, p, R, O, Rt, d, rel):
+    """Wheelset k (centre p, rotation R) in the track frame at its distance (updates s_last[k]):
+    fills O, Rt (`track_frame`) and rel (its centre in the track frame [m]); returns the gauge
+    deviation [m], the axle's roll relative to the rail plane and its yaw relative to the track [rad]."""
+    s, gauge = track_frame(rows, s0, ds, s_origin, p[0], p[1], s_last[k], O, Rt)
+    s_last[k] = s
+    for i in range(3):
+        d[i] = p[i] - O[i]
+    _to_track(Rt, d, rel)
+    ax = np.empty(3)
+    for i in range(3):
+        d[i] = R[i, 1]
+    _to_track(Rt, d, ax)
+    return gauge, math.asin(max(-1.0, min(1.0, ax[2]))), math.atan2(-ax[0], ax[1])
+
+
+@njit(cache=True)
+def _wheelset_forces(Q, k, S0, S1, S2, M, G, R, w, I_y, Omega, gyro):
+    """Generalised forces of wheelset k into Q (6 k): the contact forces' sum (S0, S1, S2) [N] and
+    G^T of their moment M about the centre [N m], plus the spin's gyroscopic moment
+    -I_y Omega (omega x axle) if gyro."""
+    if gyro:
+        a0, a1, a2 = R[0, 1], R[1, 1], R[2, 1]
+        M[0] -= I_y * Omega * (w[1] * a2 - w[2] * a1)
+        M[1] -= I_y * Omega * (w[2] * a0 - w[0] * a2)
+        M[2] -= I_y * Omega * (w[0] * a1 - w[1] * a0)
+    o = 6 * k
+    Q[o], Q[o + 1], Q[o + 2] = S0, S1, S2
+    for j in range(3):
+        Q[o + 3 + j] = G[0, j] * M[0] + G[1, j] * M[1] + G[2, j] * M[2]
+
+
+@njit(cache=True)
 def conicity_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, r0, l0, f_xi, f_eta, I_y, conicity, V, elastic, k_r, preload,
                      sin_g, cos_g, gyro, roll_creep, Q, wheel):
     """Generalised forces Q (6 k) of k wheelsets and per wheel (k, 2, 8): xi, eta [-], N, F_x, F_y [N]
@@ -310,18 +343,11 @@ def conicity_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, r0, l0, f_xi, 
     updated); roll_creep False leaves the wheelset's roll rate out of the contact points' velocity."""
     p, v, R, G, w, a = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
     rho, wt, vc, F, M, t = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-    O, Rt, d, rel, Ft, ax = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    O, Rt, d, rel, Ft = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     for k in range(refs.shape[0]):
         _body(q, qd, k, refs, p, v, R, G, w, a)
-        s, gauge = track_frame(rows, s0, ds, s_origin, p[0], p[1], s_last[k], O, Rt)
-        s_last[k] = s
-        for i in range(3):
-            d[i] = p[i] - O[i]
-            ax[i] = R[i, 1]
-        _to_track(Rt, d, rel)
+        gauge, roll, _ = _wheelset_in_track(rows, s0, ds, s_origin, s_last, k, p, R, O, Rt, d, rel)
         y_rel, z_rel = rel[1], rel[2]
-        _to_track(Rt, ax, d)
-        roll = math.asin(max(-1.0, min(1.0, d[2])))  # the axle's roll relative to the rail plane
         c, sn = math.cos(roll), math.sin(roll)
         # the wheelset spins at the pure rolling of its mean radius, which a gauge deviation changes
         # (a free spin settles there; held at V / r0, a wider gauge would brake every wheel)
@@ -366,13 +392,4 @@ def conicity_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, r0, l0, f_xi, 
             wheel[k, side, 0], wheel[k, side, 1], wheel[k, side, 2] = xi, eta, N
             wheel[k, side, 3], wheel[k, side, 4], wheel[k, side, 5] = Fx, Fy, y_rel
             wheel[k, side, 6], wheel[k, side, 7] = Ft[1], Ft[2]
-        if gyro:
-            # -I_y Omega (omega x axle)
-            ax0, ax1, ax2 = R[0, 1], R[1, 1], R[2, 1]
-            M[0] -= I_y[k] * Omega * (w[1] * ax2 - w[2] * ax1)
-            M[1] -= I_y[k] * Omega * (w[2] * ax0 - w[0] * ax2)
-            M[2] -= I_y[k] * Omega * (w[0] * ax1 - w[1] * ax0)
-        o = 6 * k
-        Q[o], Q[o + 1], Q[o + 2] = Fs0, Fs1, Fs2
-        for j in range(3):
-            Q[o + 3 + j] = G[0, j] * M[0] + G[1, j] * M[1] + G[2, j] * M[2]
+        _wheelset_forces(Q, k, Fs0, Fs1, Fs2, M, G, R, w, I_y[k], Omega, gyro)

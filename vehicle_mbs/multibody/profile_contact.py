@@ -51,7 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ..contact.geometry import NO_GAP
+from ..contact.geometry import FIELDS, FLAGS, NO_GAP, ContactTable
 from ..contact.kalker import kalker_coefficients
 from . import profile_kernel as pk
 from .track import TrackTable, ideal
@@ -136,8 +136,6 @@ def tangent_table(table):
     the same geometry (tangent conicity, contact-angle and roll coefficients). Positive quantities
     (semi-axes, Hertz constants, loads, Kalker coefficients) are kept above 1e-3 of their centre value
     where the straight line would cross zero, far from the centre."""
-    from ..contact.geometry import FIELDS, FLAGS, ContactTable
-
     h = float(table.y[1] - table.y[0])
     p, m, c = table.at(h), table.at(-h), table.at(0.0)
     columns = {}

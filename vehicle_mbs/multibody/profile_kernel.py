@@ -15,7 +15,7 @@ from numba import njit
 
 from ..contact.fastsim import lookup as fastsim_lookup
 from ..elements import creep
-from .kernels import _body, _cross, _to_track, track_frame
+from .kernels import _body, _cross, _to_track, _wheelset_forces, _wheelset_in_track
 
 #: Creep laws by kernel code (the order of `LAW_CODES`).
 LAW_CODES = ("kalker-linear", "shen-hedrick-elkins", "polach", "fastsim")
@@ -71,23 +71,15 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
     preload [m] (k, 2) the static vertical approach of each wheel; I_y [kg m^2] (k); V [m/s]; mu [-];
     law: index into LAW_CODES (FASTSIM table arrays fs_* for law 3); gyro: spin gyroscopic moment."""
     p, v, R, G, w, a = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
-    O, Rt, d, rel, ax, wt = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    O, Rt, d, rel, wt = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     wtt, b, rho, vc, vt, Ft, F, M, t = (np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3),
                                         np.empty(3), np.empty(3), np.empty(3))
     row = np.empty(tab.shape[2])
     npt = len(POINT)
     for k in range(refs.shape[0]):
         _body(q, qd, k, refs, p, v, R, G, w, a)
-        s, gauge = track_frame(rows, s0, ds, s_origin, p[0], p[1], s_last[k], O, Rt)
-        s_last[k] = s
-        for i in range(3):
-            d[i] = p[i] - O[i]
-            ax[i] = R[i, 1]
-        _to_track(Rt, d, rel)
+        gauge, roll, psi_rel = _wheelset_in_track(rows, s0, ds, s_origin, s_last, k, p, R, O, Rt, d, rel)
         y_rel, dz = rel[1], rel[2] - h0[k]
-        _to_track(Rt, ax, d)
-        roll = math.asin(max(-1.0, min(1.0, d[2])))  # axle roll relative to the rail plane [rad]
-        psi_rel = math.atan2(-d[0], d[1])  # yaw relative to the track (angle of attack) [rad]
         Omega = V / r_nom[k]
         for i in range(3):
             wt[i] = w[i] + Omega * R[i, 1]
@@ -147,12 +139,4 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
                 wheel[k, side, 2 + j] = N
             out = wheel[k, side]
             out[0], out[1], out[7], out[10], out[11], out[13] = Yw, Qw, Fxw, y_rel, psi_rel, u
-        if gyro:
-            a0, a1, a2 = R[0, 1], R[1, 1], R[2, 1]
-            M[0] -= I_y[k] * Omega * (w[1] * a2 - w[2] * a1)
-            M[1] -= I_y[k] * Omega * (w[2] * a0 - w[0] * a2)
-            M[2] -= I_y[k] * Omega * (w[0] * a1 - w[1] * a0)
-        o6 = 6 * k
-        Qgen[o6], Qgen[o6 + 1], Qgen[o6 + 2] = S0, S1, S2
-        for j in range(3):
-            Qgen[o6 + 3 + j] = G[0, j] * M[0] + G[1, j] * M[1] + G[2, j] * M[2]
+        _wheelset_forces(Qgen, k, S0, S1, S2, M, G, R, w, I_y[k], Omega, gyro)
