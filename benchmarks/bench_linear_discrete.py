@@ -2,9 +2,10 @@
 run of the default vehicle and damper on TB/T 3352 track (seed 1) at 300 km/h (the default 350 km/h
 lies above the linear critical speed, 324 km/h, where a linear run only grows), step 1 ms (the input
 samples of the Exudyn run), 200 Hz output. Goal: at least 100 x faster than real time. The baseline
-is the Exudyn linear run of the same scenario, measured in the same run (60 s simulated: its
-real-time factor does not depend on the length, see the 60 s and 600 s rows of run_all.py). Both
-timings are end to end: track realisation, model build or discretisation, and the run.
+is the run the fast path is checked against (tests/integration/test_discrete_vs_exudyn.py): the 3-D
+vehicle under the paper's assumptions (run.physics = 'paper') on the same scenario, measured in the
+same run (60 s simulated). Both timings are end to end: track realisation, model build, equilibrium
+or discretisation, and the run.
 
 The loop's matrix products are small (52 x 52 state matrix, 128 stretches side by side): on a
 loaded machine OpenBLAS threads contend for the cores and the wall time varies by 4 x. A third row
@@ -29,7 +30,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import best_of  # noqa: E402
 from vehicle_mbs.linear.discrete import simulate_linear  # noqa: E402
-from vehicle_mbs.mbs.integrate import MemorySink, simulate  # noqa: E402
+from vehicle_mbs.multibody.simulate import simulate_scenario  # noqa: E402
 from vehicle_mbs.scenario import load_scenario  # noqa: E402
 
 SCENARIO = str(ROOT / "scenarios" / "paper_350kmh.toml")
@@ -59,7 +60,7 @@ def bench_linear_discrete(repeat: int = 3):
     load = os.getloadavg()[0]
     fast = best_of(lambda: simulate_linear(sc, duration=DURATION), repeat)
     start = time.perf_counter()
-    simulate(sc, MemorySink(), duration=BASELINE_DURATION, progress=False)
+    simulate_scenario(sc.with_changes(run={"physics": "paper"}), BASELINE_DURATION)
     exudyn = time.perf_counter() - start
     single = _single_threaded(repeat)
     rtf, rtf_exudyn = DURATION / fast, BASELINE_DURATION / exudyn
@@ -67,8 +68,8 @@ def bench_linear_discrete(repeat: int = 3):
         ("real-time factor, fast linear path (exact discretisation), 600 s run", rtf, ">= 100",
          f"type2, configuration 3, 300 km/h, TB/T 3352, step 1 ms, 200 Hz output; wall {fast:.2f} s (best of {repeat}), "
          f"1-min load average {load:.1f} ({os.cpu_count()} cores, shared)"),
-        ("fast linear path / Exudyn linear run, real-time factors in the same run", rtf / rtf_exudyn, ">= 10",
-         f"Exudyn generalized-alpha 1 ms, {BASELINE_DURATION:g} s simulated in {exudyn:.2f} s (real-time factor "
+        ("fast linear path / 3-D run (paper physics), real-time factors in the same run", rtf / rtf_exudyn, ">= 10",
+         f"3-D vehicle, generalized-alpha 1 ms, {BASELINE_DURATION:g} s simulated in {exudyn:.2f} s (real-time factor "
          f"{rtf_exudyn:.1f}), end to end like the fast path"),
         ("real-time factor, fast linear path, one BLAS thread (Monte Carlo setting), 600 s run", DURATION / single,
          ">= 100", f"as above in a child process with OPENBLAS_NUM_THREADS=1; wall {single:.2f} s (best of {repeat})"),

@@ -26,14 +26,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vehicle_mbs.mbs.linearize import eigen  # noqa: E402
+from vehicle_mbs.multibody.linearize import eigen  # noqa: E402
 from vehicle_mbs.multibody.builder import FULL, build  # noqa: E402
 from vehicle_mbs.multibody.crosscheck import description_of  # noqa: E402
 from vehicle_mbs.multibody.linearize import equilibrium, linearize, split  # noqa: E402
 from vehicle_mbs.multibody.simulate import set_design_track, set_scenario_track, simulate  # noqa: E402
 from vehicle_mbs.track import from_scenario  # noqa: E402
 from vehicle_mbs.track.design import Section, from_sections  # noqa: E402
-from vehicle_mbs.analysis.multibody_growth import kicked_model  # noqa: E402
+from vehicle_mbs.analysis.growth import kicked_model  # noqa: E402
 from vehicle_mbs.scenario import load_scenario  # noqa: E402
 
 SCENARIO = str(ROOT / "scenarios" / "paper_350kmh.toml")

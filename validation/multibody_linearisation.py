@@ -23,8 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from vehicle_mbs.mbs.linearize import eigen
-from vehicle_mbs.multibody.builder import PAPER, build
+from vehicle_mbs.multibody.linearize import eigen
+from vehicle_mbs.multibody.builder import build
+from vehicle_mbs.multibody.physics import PAPER
 from vehicle_mbs.multibody.crosscheck import crosscheck_paper, description_of, physics_terms
 from vehicle_mbs.multibody.linearize import linearize, split
 from vehicle_mbs.scenario import load_scenario

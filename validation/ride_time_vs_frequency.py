@@ -1,13 +1,14 @@
 """Cross-check of the frequency-domain ride index (issue 7, item 2): pseudo-excitation Sperling index
-(vehicle_mbs.linear.response) against the index of long time-domain runs of the Exudyn model over
-realisations of the same track spectrum (vehicle_mbs.mbs.integrate, linear Kalker contact).
+(vehicle_mbs.linear.response) against the index of long time-domain runs of the 3-D vehicle over
+realisations of the same track spectrum (vehicle_mbs.multibody under the paper's assumptions,
+run.physics = 'paper': conicity contact, linear Kalker creep).
 
 The two computations share only the vehicle parameters and the spectrum: the frequency response
-is solved from the eigen model's matrices, the time histories come from the Exudyn model built from
-attachment points, driven by a realised profile (random phases, per seed) through its contact
-user forces. Time-domain W: Welch PSD (10 s Hann segments) of the floor accelerations after a
+is solved from the eigen model's matrices, the time histories come from the 3-D rigid-body model
+built from the vehicle description, driven by a realised profile (random phases, per seed) through
+its contact user function. Time-domain W: Welch PSD (10 s Hann segments) of the floor accelerations after a
 settling time, integrated with B^2 over the same band (eq 17, C1 = 10^0.6, both sides). Criterion:
-every seed's W within 5 % of the frequency-domain W.
+every seed's W within 5 % of the frequency-domain W (issue 7, item 2).
 
 Operating points below the critical speed (the default scenario at 350 km/h is linearly unstable,
 critical speed 324 km/h): the default vehicle (configuration 3 of section 4.3, conicity 0.3) at
@@ -15,15 +16,18 @@ critical speed 324 km/h): the default vehicle (configuration 3 of section 4.3, c
 b 0) at 350 km/h and conicity 0.3; configuration 3 at 350 km/h and conicity 0.05. Monte-Carlo runs
 go through the sweep runner (vehicle_mbs.sweep, local pool).
 
-    python validation/ride_time_vs_frequency.py [--duration 300] [--seeds 2]
+    python validation/ride_time_vs_frequency.py [--duration 120] [--seeds 2]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 from pathlib import Path
+
+import vehicle_mbs.linear.response as response
 
 from vehicle_mbs.analysis.ride import acceleration_psd, scenario_ride, sperling_time_domain
 from vehicle_mbs.io import save_figure
@@ -36,7 +40,9 @@ from vehicle_mbs.sweep import run_tasks, simulate_task
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import RIDE_PATHS, OUTPUTS, REPO, SCENARIO, header, run, write_report  # noqa: E402
 
-PATHS = RIDE_PATHS + ("vehicle_mbs/mbs",)
+PATHS = RIDE_PATHS + ("vehicle_mbs/multibody", "vehicle_mbs/vehicle")
+#: the time-domain runs: the 3-D vehicle reduced to the paper's assumptions
+RUN = ["run.model=multibody", "run.physics=paper"]
 #: Settling time discarded at the start of each run [s] (the track is faded in over 1 s).
 SKIP = 5.0
 TOLERANCE = 0.05
@@ -47,13 +53,33 @@ CASES = {
 }
 
 
+@contextlib.contextmanager
+def fixed_rail():
+    """The eigen model's track forcing without the alignment rate in the lateral creepage: the
+    creepage of a wheel on a rail fixed in space, eta = ydot/V - psi (the rail's heading y_t' turns
+    the rail frame and cancels ydot_t/V), which the 3-D model's contact computes; the eigen model
+    (docs/model.md) replaces y_w by y_w - y_t in both creepages, eta = (ydot - ydot_t)/V - psi.
+    Only for the diagnosis of section 2 of the report."""
+    original = response.track_forcing
+
+    def without_rate(lm, speed, conicity=None):
+        per_alignment, per_rate = original(lm, speed, conicity)
+        return per_alignment, 0.0 * per_rate
+
+    response.track_forcing = without_rate
+    try:
+        yield
+    finally:
+        response.track_forcing = original
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--duration", type=float, default=300.0, help="simulated time per run [s] (default: %(default)s)")
+    ap.add_argument("--duration", type=float, default=120.0, help="simulated time per run [s] (default: %(default)s)")
     ap.add_argument("--seeds", type=int, default=2, help="track realisations per case (default: %(default)s)")
     args = ap.parse_args(argv)
     start = time.perf_counter()
-    scenarios, freq, tasks = {}, {}, []
+    scenarios, freq, fixed, tasks = {}, {}, {}, []
     for label, sets in CASES.items():
         sc = load_scenario(SCENARIO, sets)
         margin = float(least_stable(LinearModel.from_scenario(sc), sc.run.speed))
@@ -61,12 +87,14 @@ def main(argv=None) -> int:
             raise SystemExit(f"{label}: linearly unstable (zeta {margin:+.4f}); no steady-state ride index")
         scenarios[label] = (sc, margin)
         freq[label] = scenario_ride(sc)
+        with fixed_rail():
+            fixed[label] = scenario_ride(sc)
         for seed in range(1, args.seeds + 1):
             tasks.append((label, seed, sc, [*sets, f"track.seed={seed}"]))
     t_sim = time.perf_counter()
-    runs = run_tasks(simulate_task, [(SCENARIO, sets, args.duration) for *_, sets in tasks], progress=False)
+    runs = run_tasks(simulate_task, [(SCENARIO, [*RUN, *sets], args.duration) for *_, sets in tasks], progress=False)
     t_sim = time.perf_counter() - t_sim
-    rows, ok_all, psd = [], True, {}
+    rows, rows_fixed, ok_all, ok_fixed, psd = [], [], True, True, {}
     for (label, seed, sc, _), trace in zip(tasks, runs):
         fs = sc.run.sample_rate
         keep = trace["time"] >= SKIP
@@ -76,37 +104,55 @@ def main(argv=None) -> int:
             a = trace[f"carbody_acc_{side}"][keep]
             W[side] = sperling_time_domain(a, fs, band=r.band)
             psd.setdefault((label, side), []).append(acceleration_psd(a, fs))
-        err = {side: W[side] / float(getattr(r, f"W_{side}")) - 1 for side in W}
-        ok = all(abs(e) < TOLERANCE for e in err.values())
-        ok_all &= ok and trace["status"] == "complete"
-        rows.append(f"| {label} | {seed} | {scenarios[label][1]:+.4f} | {r.band[0]:.2f}-{r.band[1]:.1f} | "
-                    f"{float(r.W_front):.3f} | {W['front']:.3f} | {100 * err['front']:+.2f} | "
-                    f"{float(r.W_rear):.3f} | {W['rear']:.3f} | {100 * err['rear']:+.2f} | {'yes' if ok else '**no**'} |")
+        complete = trace["status"] == "complete"
+        for ref, out in ((r, rows), (fixed[label], rows_fixed)):
+            err = {side: W[side] / float(getattr(ref, f"W_{side}")) - 1 for side in W}
+            ok = complete and all(abs(e) < TOLERANCE for e in err.values())
+            if out is rows:
+                ok_all &= ok
+            else:
+                ok_fixed &= ok
+            out.append(f"| {label} | {seed} | {scenarios[label][1]:+.4f} | {ref.band[0]:.2f}-{ref.band[1]:.1f} | "
+                       f"{float(ref.W_front):.3f} | {W['front']:.3f} | {100 * err['front']:+.2f} | "
+                       f"{float(ref.W_rear):.3f} | {W['rear']:.3f} | {100 * err['rear']:+.2f} | {'yes' if ok else '**no**'} |")
     OUTPUTS.mkdir(exist_ok=True)
     plot = save_figure(plot_psd_check(freq, psd), OUTPUTS / "ride_time_vs_frequency.png")
     lines = header("Validation: frequency-domain ride index against time-domain runs (issue 7, item 2)",
                    "ride_time_vs_frequency.py", time.perf_counter() - start, scenarios[next(iter(CASES))][0].vehicle.params,
                    paths=PATHS)
+    table = ["| case | seed | least stable zeta | band [Hz] | W_front freq | W_front time | diff [%] | W_rear freq | W_rear time | "
+             "diff [%] | within 5 % |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     lines += [
         "Frequency domain: pseudo-excitation of the eigen model's dynamic stiffness (400 log-spaced frequencies), "
         "alignment spectrum TB/T 3352 over the scenario's band 0.3-30 Hz clipped to the spectrum's validity "
-        "(0.005-0.5 1/m, as the realisation clips it). Time domain: Exudyn model, generalized-alpha, 1 ms step, "
+        "(0.005-0.5 1/m, as the realisation clips it). Time domain: the 3-D vehicle under the paper's assumptions "
+        "(`run.physics = 'paper'`), generalized-alpha, 1 ms step, "
         f"{args.duration:g} s per run, first {SKIP:g} s discarded, Welch PSD with 10 s Hann segments; "
         f"{args.seeds} realisations (track seeds 1-{args.seeds}) per case, run by `vehicle_mbs.sweep.run_tasks` on the local "
-        f"pool ({t_sim:.0f} s wall for {len(tasks)} runs). Both W by eq 17 with C1 = 10^0.6 over the same band. "
-        f"Criterion: |W_time / W_freq - 1| < {100 * TOLERANCE:g} % for every run.\n",
+        f"pool ({t_sim:.0f} s wall for {len(tasks)} runs, {sum(r['wall_time'] for r in runs) / (len(tasks) * args.duration):.2f} s of "
+        f"solver time per simulated second). Both W by eq 17 with C1 = 10^0.6 over the same band. "
+        f"Criterion (issue 7, item 2): |W_time / W_freq - 1| < {100 * TOLERANCE:g} % for every run; the scatter of a finite "
+        "record (a realisation has deterministic line amplitudes and random phases, so the scatter comes from the window "
+        "and the finite length) and the time integration stay below it (the lateral model's 300 s runs of the same cases "
+        "agreed within 1.2 %); the frequency grid contributes < 0.1 % (tests/unit/test_response.py).\n",
+        "## 1. The eigen model as it is\n",
         f"Result: **{'all runs agree within 5 %' if ok_all else 'NOT all runs agree within 5 %'}**. Plot: `{Path(plot).relative_to(REPO)}` "
         "(Welch PSDs of every run against the pseudo-excitation PSD).\n",
-        "| case | seed | least stable zeta | band [Hz] | W_front freq | W_front time | diff [%] | W_rear freq | W_rear time | diff [%] | within 5 % |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
-        *rows,
-        "",
-        "The differences are the statistical scatter of a finite record (a realisation has deterministic line "
-        "amplitudes and random phases, so the scatter comes from the window and the finite length) and the "
-        "time integration; the frequency grid contributes < 0.1 % (tests/unit/test_response.py).",
+        *table, *rows, "",
+        "## 2. Diagnosis: the track forcing of the lateral creepage\n",
+        "The eigen model replaces y_w by y_w - y_t in both creepages (docs/model.md), so its lateral creepage is "
+        "eta = (ydot - ydot_t)/V - psi. The 3-D model's contact computes the creepage of a wheel on a rail fixed in space, "
+        "in the rail's frame turned by its heading y_t': to first order eta = ydot/V - psi, without the alignment (a wheelset "
+        "that follows the alignment exactly, y = y_t and psi = y_t', rolls without creep there, while the eigen model gives "
+        "it eta = -y_t'). The conicity term lambda (y - y_t)/r_0 is the same in both. The frequency-domain W below are those "
+        "of the eigen model with the alignment-rate term of its lateral creepage removed (the `fixed_rail` context of this "
+        "script; not an option of the model):\n",
+        f"Result: **{'all runs agree within 5 %' if ok_fixed else 'NOT all runs agree within 5 %'}**.\n",
+        *table, *rows_fixed, "",
     ]
     write_report(__file__, "\n".join(lines) + "\n")
-    print("ok" if ok_all else "FAILED: not all runs agree within 5 %")
+    print("ok" if ok_all else "FAILED: not all runs agree within 5 % with the eigen model as it is"
+          + ("" if ok_all else f" (with the fixed-rail forcing: {'all agree' if ok_fixed else 'not all agree'})"))
     return 0 if ok_all else 1
 
 

@@ -1,15 +1,24 @@
-"""Time integration against the eigen model, and the choice of the default step (issue 5).
+"""Time integration of the 3-D vehicle against the linear models, and the choice of the default step
+(issue 5; issue 12, item 4). Report: validation/time_domain.md, plot outputs/time_domain_step.png.
 
-1. Step convergence: kicked runs of the default vehicle and damper at 300 km/h (below the linear
-   critical speed), both integrators, steps 4 ... 0.25 ms: error of the hunting eigenvalue fitted
-   from the response (matrix pencil) against the eigen model, and the Sperling index of a 20 s run
-   over the default irregular track against the finest step; real-time factor of each.
-2. Decay fits: the hunting eigenvalue from kicked runs at the default step, several operating
-   points, against the eigen model (tolerance 2 %).
-3. Critical speed from growth rates of kicked runs against the eigen critical speed (tolerance
-   1 %), for the section 4.3 damper configurations.
+The 3-D model (vehicle_mbs.multibody) under the paper's assumptions (builder.PAPER: its
+linearisation equals the eigen model's, `crosscheck --physics paper`) is checked against the eigen
+model; with full physics (gravity and levelled preloads, elastic contact, gyroscopic moment) against
+its own linearisation.
 
-Writes validation/time_domain.md and outputs/time_domain_step.png.
+1. Step convergence (paper physics): kicked runs at 300 km/h (below the critical speed), both
+   integrators, steps 4 ... 0.5 ms: error of the hunting eigenvalue fitted from the response (matrix
+   pencil) against the eigen model, and the Sperling index of a 10 s run over the default irregular
+   track against the finest step; real-time factor of each. With full physics, kicked runs at
+   450 km/h against the 3-D linearisation at the same steps.
+2. Decay fits: the hunting eigenvalue of kicked runs at the default step against the eigen model at
+   six operating points (paper physics), and against the 3-D linearisation near the full-physics
+   critical speed (goal 2 %).
+3. Critical speed from the growth rate of kicked runs against the linear critical speed (goal 1 %):
+   the three damper configurations of section 4.3 at two conicities (paper physics, eigen model),
+   and the default vehicle with full physics (3-D linearisation).
+
+Run: python validation/time_domain.py
 """
 
 from __future__ import annotations
@@ -25,25 +34,29 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from vehicle_mbs.analysis.growth import critical_speed_time_domain, fit_free_response
+from vehicle_mbs.analysis.growth import KICK, critical_speed_time_domain, growth_rate
 from vehicle_mbs.io import save_figure
 from vehicle_mbs.linear.assembly import LinearModel
 from vehicle_mbs.linear.modes import compute_modes
 from vehicle_mbs.linear.stability import critical_speed
-from vehicle_mbs.mbs.integrate import MemorySink, simulate
+from vehicle_mbs.multibody.crosscheck import critical_speed_3d, hunting_3d
+from vehicle_mbs.multibody.physics import FULL, PAPER
 from vehicle_mbs.runner import run_to_file
 from vehicle_mbs.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import OUTPUTS, SCENARIO, head_commit, run, write_report  # noqa: E402
+from _common import OUTPUTS, SCENARIO, header, run, write_report  # noqa: E402
 
-STEPS_MS = (4.0, 2.0, 1.0, 0.5, 0.25)
+PATHS = ("vehicle_mbs/multibody", "vehicle_mbs/analysis/growth.py", "vehicle_mbs/vehicle", "vehicle_mbs/parameters", "scenarios")
+STEPS_MS = (4.0, 2.0, 1.0, 0.5)
 INTEGRATORS = ("generalized-alpha", "trapezoidal")
+RIDE_SECONDS = 10.0
 CONFIGS = {  # paper section 4.3, c = 1000 kN*s/m
     "1: k 5 kN/mm, b 0": ["yaw_damper.k_series=5 kN/mm", "yaw_damper.b=0 kg"],
     "2: k 12 kN/mm, b 0": ["yaw_damper.k_series=12 kN/mm", "yaw_damper.b=0 kg"],
     "3: k 5 kN/mm, b 10 t": ["yaw_damper.k_series=5 kN/mm", "yaw_damper.b=10000 kg"],
 }
+FULL_SPEEDS_KMH = (420.0, 450.0, 475.0)
 
 
 def hunting_eigenvalue(sc):
@@ -51,24 +64,16 @@ def hunting_eigenvalue(sc):
     return m.eigenvalues[m.hunting]
 
 
-def kicked_fit(sc, duration=4.0):
-    sink = MemorySink()
-    start = time.perf_counter()
-    result = simulate(sc.with_changes(track={"irregularity": "none", "kick": 1e-3}), sink, duration=duration, progress=False)
-    a = sink.arrays()
-    return fit_free_response(a["time"], a["q"], 0.2), result.real_time_factor, time.perf_counter() - start
-
-
 def step_convergence():
-    base = load_scenario(SCENARIO, ["run.speed=300 km/h", "run.sample_rate=100 Hz"])
+    base = load_scenario(SCENARIO, ["run.speed=300 km/h", "run.model=multibody", "run.physics=paper"])
     s_eig = hunting_eigenvalue(base)
     rows = []
     for integrator in INTEGRATORS:
         for h in STEPS_MS:
             sc = base.with_changes(run={"step": h * 1e-3, "integrator": integrator})
-            fit, rtf, _ = kicked_fit(sc)
-            s_fit = fit.nearest(s_eig)
-            ride = run_to_file(sc.with_changes(run={"sample_rate": 200.0}), OUTPUTS / "time_domain_step.h5", progress=False)
+            g = growth_rate(sc, sc.run.speed, PAPER)
+            s_fit = g.fit.nearest(s_eig)
+            ride = run_to_file(sc.with_changes(run={"duration": RIDE_SECONDS}), OUTPUTS / "time_domain_step.h5", progress=False)
             rows.append({"integrator": integrator, "h_ms": h, "err": abs(s_fit - s_eig) / abs(s_eig),
                          "err_sigma": abs(s_fit.real / s_eig.real - 1), "err_f": abs(s_fit.imag / s_eig.imag - 1),
                          "W_front": ride["sperling_front"], "rtf": ride["real_time_factor"]})
@@ -88,13 +93,32 @@ def decay_fits():
         sets = next(v for k, v in CONFIGS.items() if k.startswith(cfg)) + [f"run.speed={speed}", f"wheel_rail.conicity={lam}"]
         sc = load_scenario(SCENARIO, sets)
         s_eig = hunting_eigenvalue(sc)
-        if s_eig.real >= 0:
-            continue
-        fit, _, _ = kicked_fit(sc, duration=6.0)
-        s_fit = fit.nearest(s_eig)
-        rows.append({"config": cfg, "speed": speed, "conicity": lam, "s_eig": s_eig, "s_fit": s_fit,
+        g = growth_rate(sc, sc.run.speed, PAPER, duration=6.0)
+        s_fit = g.fit.nearest(s_eig)
+        rows.append({"config": cfg, "speed": speed, "conicity": lam, "s_eig": s_eig, "s_fit": s_fit, "wall": g.wall_time,
                      "err_sigma": abs(s_fit.real / s_eig.real - 1), "err_f": abs(s_fit.imag / s_eig.imag - 1)})
     return rows
+
+
+def full_physics_fits(sc):
+    rows = []
+    for kmh in FULL_SPEEDS_KMH:
+        s_lin, _ = hunting_3d(sc, FULL, kmh / 3.6)
+        g = growth_rate(sc, kmh / 3.6, FULL)
+        s_fit = g.fit.nearest(s_lin)
+        rows.append({"kmh": kmh, "s_lin": s_lin, "s_fit": s_fit, "wall": g.wall_time,
+                     "err_sigma": abs(s_fit.real / s_lin.real - 1), "err_f": abs(s_fit.imag / s_lin.imag - 1)})
+    return rows
+
+
+def full_step_convergence(sc):
+    """Kicked runs at 450 km/h with full physics at every step of STEPS_MS: (linear s, [(step, fitted s, error)])."""
+    s_lin, _ = hunting_3d(sc, FULL, 450 / 3.6)
+    rows = []
+    for h in STEPS_MS:
+        s_fit = growth_rate(sc, 450 / 3.6, FULL, step=h * 1e-3).fit.nearest(s_lin)
+        rows.append((h, s_fit, abs(s_fit - s_lin) / abs(s_lin)))
+    return s_lin, rows
 
 
 def critical_speeds():
@@ -104,11 +128,18 @@ def critical_speeds():
             sc = load_scenario(SCENARIO, sets + [f"wheel_rail.conicity={lam}"])
             lo, hi = 100 / 3.6, 800 / 3.6
             start = time.perf_counter()
-            td = critical_speed_time_domain(sc, lo, hi)
+            td = critical_speed_time_domain(sc, lo, hi, physics=PAPER)
             wall = time.perf_counter() - start
             ei = critical_speed(LinearModel.from_scenario(sc), lo, hi)
-            rows.append({"config": name, "conicity": lam, "td": td, "eig": ei, "wall": wall})
+            rows.append({"config": name, "conicity": lam, "td": td, "lin": ei.speed, "f_lin": ei.frequency_hz, "wall": wall})
     return rows
+
+
+def full_critical_speed(sc):
+    start = time.perf_counter()
+    v_lin = critical_speed_3d(sc, FULL)
+    td = critical_speed_time_domain(sc, v_lin - 12 / 3.6, v_lin + 12 / 3.6, points=2, tol_kmh=0.2, physics=FULL)
+    return {"td": td, "lin": v_lin, "wall": time.perf_counter() - start}
 
 
 def plot(rows):
@@ -120,8 +151,8 @@ def plot(rows):
         ax[1].loglog(h[:-1], [max(r["W_err"], 1e-8) for r in g[:-1]], marker=marker, label=integrator)
     h = np.array(STEPS_MS)
     ax[0].loglog(h, rows[2]["err"] * (h / 1.0) ** 2, "k:", label="slope 2")
-    ax[0].set(xlabel="Step [ms]", ylabel="Hunting eigenvalue error [-]", title="Kicked run at 300 km/h vs eigen model")
-    ax[1].set(xlabel="Step [ms]", ylabel="Sperling W difference to 0.25 ms [-]", title="20 s over TB/T 3352 track")
+    ax[0].set(xlabel="Step [ms]", ylabel="Hunting eigenvalue error [-]", title="3-D model (paper physics), kick at 300 km/h")
+    ax[1].set(xlabel="Step [ms]", ylabel=f"Sperling W difference to {STEPS_MS[-1]:g} ms [-]", title=f"{RIDE_SECONDS:g} s over TB/T 3352 track")
     for a in ax:
         a.grid(True, which="both", alpha=0.3)
         a.legend(fontsize=8)
@@ -129,24 +160,36 @@ def plot(rows):
     return fig
 
 
+def _s(s) -> str:
+    return f"{s.real:.4f} {s.imag:+.4f}j"
+
+
 def main() -> int:
+    start = time.perf_counter()
+    sc = load_scenario(SCENARIO)
     s_eig, steps = step_convergence()
     fits = decay_fits()
+    full_fits = full_physics_fits(sc)
+    s450, full_steps = full_step_convergence(sc)
     crit = critical_speeds()
+    full_crit = full_critical_speed(sc)
+    seconds = time.perf_counter() - start
     save_figure(plot(steps), OUTPUTS / "time_domain_step.png")
-    L = [
-        "# Validation: time integration against the eigen model (issue 5)", "",
-        f"Generated by `validation/time_domain.py` at model commit {head_commit()}; do not edit by hand.",
-        "Vehicle: type2 with the readings of `docs/table1-reading.md`; Exudyn model of `vehicle_mbs/mbs`, "
-        "Maxwell strokes regularised with 1e-4 kg (docs/model.md). Plot: `outputs/time_domain_step.png`.", "",
-        "## 1. Step convergence and the default step", "",
-        f"Kicked run (1 mm on wheelset 1) at 300 km/h, default damper (k 5 kN/mm, c 1000 kN*s/m, b 10 t), conicity 0.3; "
-        f"hunting eigenvalue of the eigen model s = {s_eig.real:.4f} {s_eig.imag:+.4f}j 1/s "
-        f"({s_eig.imag / 2 / np.pi:.3f} Hz). W: Sperling index (time domain, front) of a 20 s run over the default "
-        "TB/T 3352 track, compared with the 0.25 ms run of the same integrator.", "",
-        "| integrator | step [ms] | eigenvalue error | sigma error | frequency error | order | W front | W difference | real-time factor |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
+    L = header("Time integration of the 3-D vehicle against the linear models", "time_domain.py", seconds, sc.vehicle.params, paths=PATHS)
+    L += ["The 3-D vehicle (`vehicle_mbs/multibody`) under the paper's assumptions (no gravity, rigid normal contact, no "
+          "gyroscopic moment; its linearisation equals the eigen model's to 1e-7, `crosscheck --physics paper`) against the "
+          "eigen model, and with full physics (gravity with levelled preloads, elastic contact with k_r per wheel, gyroscopic "
+          "moment) against its own linearisation. Conicity contact with linear Kalker creep; Maxwell strokes carry 1e-4 kg "
+          f"in time integration. Kicked runs: {KICK * 1e3:g} mm on the leading wheelset, generalized-alpha at spectral radius 1 "
+          "(no numerical damping) unless said; fit: matrix pencil of the wheelsets' lateral and yaw displacements "
+          "from 0.3 s on (`vehicle_mbs/analysis/growth.py`). Plot: `outputs/time_domain_step.png`.\n",
+          "## 1. Step convergence and the default step (paper physics)\n",
+          f"Kicked run at 300 km/h, default damper (k 5 kN/mm, c 1000 kN*s/m, b 10 t), conicity 0.3; hunting eigenvalue of the "
+          f"eigen model s = {_s(s_eig)} 1/s ({s_eig.imag / 2 / np.pi:.3f} Hz). W: Sperling index (front) of a {RIDE_SECONDS:g} s "
+          f"run (`vehicle-mbs run`, spectral radius 0.9) over the default TB/T 3352 track, against the {STEPS_MS[-1]:g} ms run "
+          "of the same integrator. Real-time factor: that run's.\n",
+          "| integrator | step [ms] | eigenvalue error | sigma error | frequency error | order | W front | W difference | real-time factor |",
+          "|---|---|---|---|---|---|---|---|---|"]
     for integrator in INTEGRATORS:
         g = [r for r in steps if r["integrator"] == integrator]
         for i, r in enumerate(g):
@@ -154,34 +197,66 @@ def main() -> int:
             L.append(f"| {integrator} | {r['h_ms']:g} | {r['err']:.2e} | {r['err_sigma']:.2e} | {r['err_f']:.2e} | {order} | "
                      f"{r['W_front']:.4f} | {r['W_err']:.1e} | {r['rtf']:.1f} |")
     default = next(r for r in steps if r["integrator"] == "generalized-alpha" and r["h_ms"] == 1.0)
-    L += ["", f"**Default: generalized-alpha (spectral radius 0.9), step 1 ms.** Both integrators converge with order 2. At 1 ms the "
-          f"hunting eigenvalue is reproduced to {default['err']:.1e} relative and W to {default['W_err']:.1e} of the 0.25 ms value, at "
-          f"{default['rtf']:.0f} times real time; halving the step buys an accuracy nobody needs at half the speed, doubling it "
-          "still meets the 2 % decay-rate criterion but leaves less margin for stiffer configurations.", "",
-          "## 2. Decay rate and frequency of kicked runs against the hunting eigenvalue (tolerance 2 %)", "",
-          "| configuration | speed | conicity | eigen s [1/s] | fitted s [1/s] | sigma error | frequency error | within 2 % |",
-          "|---|---|---|---|---|---|---|---|"]
+    L += ["", f"**Default: generalized-alpha (spectral radius 0.9), step 1 ms.** At 1 ms the hunting eigenvalue is reproduced to "
+          f"{default['err']:.1e} relative and W to {default['W_err']:.1e} of the {STEPS_MS[-1]:g} ms value, at {default['rtf']:.1f} "
+          "times real time on this machine (shared with other jobs: the real-time factors are for comparison within the table; "
+          "`make bench` measures speed).\n",
+          f"Full physics (the configuration `make bench` times), kicked runs at 450 km/h against the 3-D linearisation "
+          f"s = {_s(s450)} 1/s:\n", "| step [ms] | fitted s [1/s] | eigenvalue error | order |", "|---|---|---|---|"]
+    for i, (h, f, err) in enumerate(full_steps):
+        order = f"{np.log2(full_steps[i - 1][2] / err):.2f}" if i else "-"
+        L.append(f"| {h:g} | {_s(f)} | {err:.2e} | {order} |")
+    L += ["", "## 2. Decay rate and frequency of kicked runs against the hunting eigenvalue (goal 2 %)\n",
+          "Paper physics against the eigen model, default step, 6 s runs:\n",
+          "| configuration | speed | conicity | eigen s [1/s] | fitted s [1/s] | sigma error | frequency error | within 2 % | wall [s] |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    ok_fits = True
     for r in fits:
         ok = r["err_sigma"] < 0.02 and r["err_f"] < 0.02
-        L.append(f"| {r['config']} | {r['speed']} | {r['conicity']} | {r['s_eig'].real:.4f} {r['s_eig'].imag:+.4f}j | "
-                 f"{r['s_fit'].real:.4f} {r['s_fit'].imag:+.4f}j | {r['err_sigma']:.1e} | {r['err_f']:.1e} | {'yes' if ok else 'NO'} |")
-    L += ["", "## 3. Critical speed from the time domain against the eigen model (tolerance 1 %)", "",
-          "Growth rate of the response to a 0.1 mm kick (matrix pencil on the DOF histories), bracketed on 8 speeds "
-          "between 100 and 800 km/h and refined by Brent's method to 0.1 km/h.", "",
-          "| configuration | conicity | time domain [km/h] | eigen [km/h] | difference | frequency td / eigen [Hz] | within 1 % | wall [s] |",
-          "|---|---|---|---|---|---|---|---|"]
+        ok_fits &= ok
+        L.append(f"| {r['config']} | {r['speed']} | {r['conicity']} | {_s(r['s_eig'])} | {_s(r['s_fit'])} | {r['err_sigma']:.1e} | "
+                 f"{r['err_f']:.1e} | {'yes' if ok else 'NO'} | {r['wall']:.1f} |")
+    L += ["", "Full physics against the 3-D model's linearisation (default vehicle; speeds near its critical speed, where the "
+          "hunting mode dominates the kicked response), 4 s runs:\n",
+          "| speed [km/h] | linear s [1/s] | fitted s [1/s] | sigma error | frequency error | within 2 % | wall [s] |",
+          "|---|---|---|---|---|---|---|"]
+    for r in full_fits:
+        ok = r["err_sigma"] < 0.02 and r["err_f"] < 0.02
+        ok_fits &= ok
+        L.append(f"| {r['kmh']:.0f} | {_s(r['s_lin'])} | {_s(r['s_fit'])} | {r['err_sigma']:.1e} | {r['err_f']:.1e} | "
+                 f"{'yes' if ok else 'NO'} | {r['wall']:.1f} |")
+    L += ["", "## 3. Critical speed from the time domain against the linear critical speed (goal 1 %)\n",
+          "Growth rate of the kicked response, bracketed on 8 speeds between 100 and 800 km/h (stopping at the first growing "
+          "one) and refined by Brent's method to 0.1 km/h; a run that leaves the flange clearance before a second of free "
+          "response counts by the mean growth of its amplitude. Paper physics against the eigen model:\n",
+          "| configuration | conicity | time domain [km/h] | eigen [km/h] | difference | frequency td / eigen [Hz] | within 1 % | runs | wall [s] |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    ok_crit = True
     for r in crit:
-        td, ei = r["td"], r["eig"]
-        if td.speed is None or ei.speed is None:
-            same = td.speed is None and ei.speed is None
+        td, lin = r["td"], r["lin"]
+        if td.speed is None or lin is None:
+            same = td.speed is None and lin is None
+            ok_crit &= same
             L.append(f"| {r['config']} | {r['conicity']} | {'-' if td.speed is None else f'{td.speed * 3.6:.1f}'} | "
-                     f"{'-' if ei.speed is None else f'{ei.speed * 3.6:.1f}'} | - | - | {'yes (both stable)' if same else 'NO'} | {r['wall']:.1f} |")
+                     f"{'-' if lin is None else f'{lin * 3.6:.1f}'} | - | - | {'yes (both stable)' if same else 'NO'} | "
+                     f"{len(td.evaluations)} | {r['wall']:.1f} |")
             continue
-        d = td.speed / ei.speed - 1
-        L.append(f"| {r['config']} | {r['conicity']} | {td.speed * 3.6:.2f} | {ei.speed * 3.6:.2f} | {d:+.2e} | "
-                 f"{td.frequency_hz:.3f} / {ei.frequency_hz:.3f} | {'yes' if abs(d) < 0.01 else 'NO'} | {r['wall']:.1f} |")
+        d = td.speed / lin - 1
+        ok_crit &= abs(d) < 0.01
+        L.append(f"| {r['config']} | {r['conicity']} | {td.speed * 3.6:.2f} | {lin * 3.6:.2f} | {d:+.2e} | "
+                 f"{td.frequency_hz:.3f} / {r['f_lin']:.3f} | {'yes' if abs(d) < 0.01 else 'NO'} | {len(td.evaluations)} | {r['wall']:.1f} |")
+    td, v_lin = full_crit["td"], full_crit["lin"]
+    d = td.speed / v_lin - 1
+    ok_crit &= abs(d) < 0.01
+    L += ["", f"Full physics, default vehicle: linear critical speed of the 3-D model {v_lin * 3.6:.2f} km/h; time domain (bracket "
+          f"+-12 km/h around it, Brent to 0.2 km/h, {len(td.evaluations)} runs, {full_crit['wall']:.0f} s) {td.speed * 3.6:.2f} km/h; "
+          f"difference {d:+.2e} ({'within' if abs(d) < 0.01 else 'NOT within'} 1 %).\n",
+          "| speed [km/h] | fitted growth rate [1/s] | frequency [Hz] |", "|---|---|---|"]
+    for g in sorted(td.evaluations, key=lambda g: g.speed):
+        L.append(f"| {g.speed * 3.6:.2f} | {g.sigma:+.4f} | {g.frequency_hz:.3f} |")
     write_report(__file__, "\n".join(L) + "\n")
-    return 0
+    print(f"{seconds:.0f} s; decay fits {'ok' if ok_fits else 'FAIL'}, critical speeds {'ok' if ok_crit else 'FAIL'}")
+    return 0 if ok_fits and ok_crit else 1
 
 
 if __name__ == "__main__":

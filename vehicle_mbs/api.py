@@ -60,32 +60,22 @@ def _paper_vehicle(scenario: Scenario, what: str) -> None:
 
 
 def simulate(scenario: Scenario, duration: float | str | None = None, progress: bool = False):
-    """Time integration of `scenario` (run.duration, or `duration` [s] or a string with units) as
-    an ``xarray.Dataset`` in memory: the trace `vehicle-mbs run` writes (same writer, signals and
-    attributes, through a temporary file that is removed), without the run's summary. Its
+    """Time integration of `scenario` on its time-domain model (Scenario.time_domain_model; run.duration, or `duration` [s] or a string
+    with units) as an ``xarray.Dataset`` in memory: the trace `vehicle-mbs run` writes (the same
+    runner.write_trace, through a temporary file that is removed), without the run's summary. Its
     ``status`` attribute says complete, diverged or interrupted (Ctrl-C in a notebook returns the
     part computed so far)."""
     import xarray
 
-    from .layout import build_layout
-    from .mbs.integrate import Signals, StopRun
-    from .mbs.integrate import simulate as integrate
-    from .runner import trace_attributes
-    from .results.trace import TraceWriter
+    from .runner import write_trace
 
-    _paper_vehicle(scenario, "api.simulate (the lateral model)")
+    if scenario.time_domain_model == "lateral":
+        _paper_vehicle(scenario, "api.simulate on the lateral model")
     if duration is not None:
         scenario = with_changes(scenario, run={"duration": duration})
-    layout = build_layout(scenario.vehicle.params, scenario.yaw_damper.model)
-    spec, dims = Signals.for_layout(layout, scenario.vehicle.params)
     with tempfile.TemporaryDirectory(prefix="vehicle_mbs_") as folder:
         path = Path(folder) / "trace.h5"
-        try:
-            attrs = {**trace_attributes(scenario), "excitation_end_s": None}  # as runner.run_to_file writes it
-            with TraceWriter(path, layout.dofs, (), spec, attrs, dims=dims, speed=scenario.run.speed) as writer:
-                integrate(scenario, writer, progress=progress)
-        except StopRun:
-            pass  # diverged or interrupted: the trace records it in its status
+        write_trace(scenario, path, progress=progress)  # a diverged or interrupted run: the trace records it in its status
         return xarray.load_dataset(path, engine="h5netcdf")
 
 

@@ -47,7 +47,7 @@ COMMANDS = {
 #: command -> (condition on the scenario, the condition in words); the others use the eigen or the
 #: lateral model, written for the paper's vehicle and built from a parameter preset
 VEHICLE_FILE_COMMANDS = {
-    "run": (lambda sc: sc.run.model == "multibody", " (with run.model = 'multibody')"),
+    "run": (lambda sc: sc.time_domain_model == "multibody", " (on the 3-D vehicle: run.model = 'multibody', or 'auto' with conicity contact)"),
     "crosscheck": (lambda sc: True, ""),
     "curving": (lambda sc: True, ""),
     "vehicle": (lambda sc: True, " (export)"),

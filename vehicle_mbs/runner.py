@@ -1,6 +1,7 @@
 """A time-domain run of a scenario to an HDF5 trace, and its summary: the orchestration between
-the model (mbs.integrate.simulate, which returns data into a sink), the writer (results.trace)
-and the analyses (analysis.summary).
+the model (Scenario.time_domain_model: the 3-D vehicle, multibody.simulate, which hands its samples
+over block by block, or the lateral model, mbs.integrate.simulate, which writes into a sink), the
+writer (results.trace) and the analyses (analysis.summary, analysis.acceptance_run).
 
     from vehicle_mbs.runner import run_to_file
     summary = run_to_file(scenario, "outputs/run.h5", progress=False)
@@ -10,6 +11,7 @@ The summary exists for every run, whatever its length and status; see analysis/s
 
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import json
 import shlex
@@ -117,17 +119,21 @@ def acceptance_inputs(scenario, static_wheel_load):
     return AcceptanceInputs(flange_angle(prof.y, prof.z), source, wr.friction, tuple(Q0), bogie_mass(scenario))
 
 
-#: rows written to the trace per block by a 3-D run
-BLOCK = 2000
+#: the signals of a 3-D run that the summary and the acceptance quantities read: what a streamed run
+#: keeps in memory (the rest goes to the trace block by block)
+KEPT = (*SIGNALS, "wheel_load", "wheel_lateral_force", "axle_lateral_force", "frame_acc_above_wheelset", "carbody_acc_longitudinal",
+        "carbody_acc_vertical")
 
 
 @dataclass
 class MultibodyRun:
-    """A 3-D run in memory: the simulate.Record, the trace signals {name: array} with their spec
+    """A 3-D run: the simulate.Record (without samples if the run was streamed), the time [s] and the
+    trace signals {name: array} (streamed: those of KEPT and the acceptance quantities) with their spec
     {name: (dims, units, long_name[, attrs])} and dimension labels, the coordinate labels, and the
     summary (None before the first sample)."""
 
     record: object
+    time: np.ndarray
     signals: dict
     spec: dict
     dims: dict
@@ -135,19 +141,43 @@ class MultibodyRun:
     summary: dict | None
 
 
-def multibody_run(scenario, progress: bool = False) -> MultibodyRun:
-    """The 3-D vehicle (full physics, conicity contact) over the scenario's run, with its signals,
-    the acceptance quantities (analysis.acceptance_run) and the summary."""
+def multibody_run(scenario, progress: bool = False, open_trace=None) -> MultibodyRun:
+    """The 3-D vehicle (run.physics) over the scenario's run, with its signals, the acceptance
+    quantities (analysis.acceptance_run; with elastic normal contact, which resolves the static wheel
+    loads) and the summary. With open_trace(labels, spec, dims, late) -> an open results.trace.TraceWriter,
+    the samples are streamed to it block by block as the run goes (memory stays flat but for the
+    KEPT signals) and the acceptance quantities written at the end (`late`); without, all stay in memory."""
     from .analysis.acceptance_run import trace_signals, trace_spec
     from .multibody import signals as signals_3d
-    from .multibody.builder import FULL, STROKE_MASS
+    from .multibody.builder import STROKE_MASS
     from .multibody.crosscheck import build_scenario
+    from .multibody.physics import PHYSICS
     from .multibody.simulate import set_scenario_track, simulate as simulate_3d
 
     p, wr, run = scenario.vehicle.params, scenario.wheel_rail, scenario.run
-    model = build_scenario(scenario, FULL, stroke_mass=STROKE_MASS)
+    model = build_scenario(scenario, PHYSICS[run.physics], stroke_mass=STROKE_MASS)
     static_load = signals_3d.static_wheel_loads(model)  # on the design track, before the irregularity is set
     set_scenario_track(model, scenario, run.duration)
+    spec, dims = signals_3d.spec(model)
+    acceptance = acceptance_inputs(scenario, static_load) if "wheel_load" in spec else None
+    late = {}
+    if acceptance is not None:
+        late, extra = trace_spec(acceptance)
+        spec = {**{k: (*v, extra[k]) if k in extra else v for k, v in spec.items()}, **late}
+    trace = None if open_trace is None else open_trace(list(model.labels), spec, dims, tuple(late))
+    times, kept = [], {}
+
+    def on_block(rec):
+        sig = signals_3d.compute(model, rec, slice(None), p.h_floor)
+        if trace is not None:
+            trace.append(rec.time, rec.q, rec.qd, **sig)
+        times.append(rec.time)
+        for k, v in sig.items():
+            if trace is None or k in KEPT:
+                kept.setdefault(k, []).append(v)
+        blocks.append(rec) if trace is None else None
+
+    blocks = []
     bar = None
     if progress:
         from tqdm import tqdm
@@ -155,41 +185,81 @@ def multibody_run(scenario, progress: bool = False) -> MultibodyRun:
         bar = tqdm(total=int(round(run.duration / run.step)), unit="step", delay=2.0, leave=False, desc=f"3-D model, {run.duration:g} s")
     try:
         rec = simulate_3d(model, run.duration, run.step, run.sample_rate, kick=scenario.track.kick, clearance=wr.flange_clearance,
-                          integrator=run.integrator, progress=None if bar is None else (lambda k, n: bar.update(k - bar.n)))
+                          integrator=run.integrator, progress=None if bar is None else (lambda k, n: bar.update(k - bar.n)),
+                          on_block=on_block)
     finally:
         if bar is not None:
             bar.close()
-    spec, dims = signals_3d.spec(model)
-    sig = signals_3d.compute(model, rec, slice(None), p.h_floor)
-    acceptance = acceptance_inputs(scenario, static_load) if "wheel_load" in sig else None
-    if acceptance is not None and len(rec.time) > 1:
-        new, extra = trace_spec(acceptance)
-        spec = {**{k: (*v, extra[k]) if k in extra else v for k, v in spec.items()}, **new}
-        sig.update(trace_signals(sig, 1.0 / (rec.time[1] - rec.time[0]), run.speed, acceptance))  # the recorded rate (the step may not divide 1/sample_rate)
+    t = np.concatenate(times) if times else np.zeros(0)
+    sig = {k: np.concatenate(v) for k, v in kept.items()}
+    if acceptance is not None and len(t) > 1:
+        values = trace_signals(sig, 1.0 / (t[1] - t[0]), run.speed, acceptance)  # the recorded rate (the step may not divide 1/sample_rate)
+        sig.update(values)
+        if trace is not None:
+            trace.write_late(**values)
     else:
         acceptance = None
-    trace = Trace(rec.time, rec.q, rec.qd, list(model.labels), [], None, signals=sig, coords=dims)
-    summary = summarise_run(trace, scenario, rec.status, acceptance) if len(rec.time) else None
-    return MultibodyRun(rec, sig, spec, dims, list(model.labels), summary)
+    q = np.concatenate([b.q for b in blocks]) if blocks else np.zeros((len(t), len(model.labels)))
+    qd = np.concatenate([b.qd for b in blocks]) if blocks else q
+    summary = summarise_run(Trace(t, q, qd, list(model.labels), [], None, signals=sig, coords=dims), scenario, rec.status,
+                            acceptance) if len(t) else None
+    if blocks:
+        rec = dataclasses.replace(rec, **{f: np.concatenate([getattr(b, f) for b in blocks]) for f in RECORD_SAMPLES})
+    return MultibodyRun(rec, t, sig, spec, dims, list(model.labels), summary)
+
+
+#: the per-sample fields of multibody.simulate.Record
+RECORD_SAMPLES = ("time", "q", "qd", "qdd", "wheel_load", "wheel_lateral_force", "creepage_longitudinal", "creepage_lateral", "wheelset_y_rel")
 
 
 def _multibody_run(scenario, path, attrs, progress):
-    """multibody_run written to `path`, the summary in the root attribute `summary` (JSON):
+    """multibody_run streamed to the trace `path`, the summary in the root attribute `summary` (JSON):
     (writer, status, message, result with wall_time and real_time_factor, signal number or None, summary)."""
-    r = multibody_run(scenario, progress)
-    rec = r.record
-    writer = TraceWriter(path, r.labels, (), r.spec, {**attrs, "model": "multibody (3-D, full physics)", "summary": r.summary}, dims=r.dims,
-                         speed=scenario.run.speed)
+    state = {}
+
+    def open_trace(labels, spec, dims, late):
+        state["writer"] = TraceWriter(path, labels, (), spec, {**attrs, "model": f"multibody (3-D, {scenario.run.physics} physics)"},
+                                      dims=dims, speed=scenario.run.speed, late=late)
+        return state["writer"].open()
+
+    try:
+        r = multibody_run(scenario, progress, open_trace)
+    except BaseException as exc:
+        if "writer" in state:
+            state["writer"].__exit__(type(exc), exc, exc.__traceback__)
+        raise
+    writer, rec = state["writer"], r.record
+    try:
+        writer.write_late(attrs={"summary": r.summary})
+    except BaseException as exc:
+        writer.__exit__(type(exc), exc, exc.__traceback__)
+        raise
+    if rec.status == "complete":
+        writer.close()
+    else:
+        writer.close(rec.status, rec.message)
+    return writer, rec.status, rec.message, rec, rec.signal, r.summary
+
+
+def write_trace(scenario, path, progress: bool = True, excitation_end: float | None = None):
+    """The run of `scenario` on its time-domain model (Scenario.time_domain_model) written to the trace
+    `path` (see run_to_file): (writer, status, message, result with wall_time and real_time_factor or
+    None, signal number or None, summary or None)."""
+    attrs = {**trace_attributes(scenario), "excitation_end_s": excitation_end}
+    if scenario.time_domain_model == "multibody":
+        if excitation_end is not None:
+            raise ValueError("excitation_end is not available on the 3-D vehicle")
+        return _multibody_run(scenario, path, attrs, progress)
+    layout = build_layout(scenario.vehicle.params, scenario.yaw_damper.model)
+    spec, dims = Signals.for_layout(layout, scenario.vehicle.params)
+    status, message, result, signum = "complete", "", None, None
+    writer = TraceWriter(path, layout.dofs, (), spec, attrs, dims=dims, speed=scenario.run.speed)
     try:
         with writer:
-            for i in range(0, len(rec.time), BLOCK):
-                sl = slice(i, i + BLOCK)
-                writer.append(rec.time[sl], rec.q[sl], rec.qd[sl], **{k: v[sl] for k, v in r.signals.items()})
-            if rec.status != "complete":
-                raise StopRun(rec.status, rec.message, rec)  # the writer records the status
-    except StopRun:
-        pass
-    return writer, rec.status, rec.message, rec, rec.signal, r.summary
+            result = simulate(scenario, writer, progress=progress, excitation_end=excitation_end)
+    except StopRun as stop:
+        status, message, result, signum = stop.status, str(stop), stop.result, stop.signum
+    return writer, status, message, result, signum, None
 
 
 def run_to_file(scenario, path, progress: bool = True, excitation_end: float | None = None) -> dict:
@@ -204,22 +274,7 @@ def run_to_file(scenario, path, progress: bool = True, excitation_end: float | N
     removed), wall_time_s, real_time_factor. Raises results.trace.TraceWriteError if the trace
     cannot be written (full disk); an existing file is then left as it was.
     """
-    attrs = {**trace_attributes(scenario), "excitation_end_s": excitation_end}
-    if scenario.run.model == "multibody":
-        if excitation_end is not None:
-            raise ValueError("excitation_end is not available with run.model = 'multibody'")
-        writer, status, message, result, signum, summary = _multibody_run(scenario, path, attrs, progress)
-    else:
-        summary = None
-        layout = build_layout(scenario.vehicle.params, scenario.yaw_damper.model)
-        spec, dims = Signals.for_layout(layout, scenario.vehicle.params)
-        status, message, result, signum = "complete", "", None, None
-        writer = TraceWriter(path, layout.dofs, (), spec, attrs, dims=dims, speed=scenario.run.speed)
-        try:
-            with writer:
-                result = simulate(scenario, writer, progress=progress, excitation_end=excitation_end)
-        except StopRun as stop:
-            status, message, result, signum = stop.status, str(stop), stop.result, stop.signum
+    writer, status, message, result, signum, summary = write_trace(scenario, path, progress, excitation_end)
     if writer.written is None:
         summary = {"simulated_time_s": 0.0, "distance_m": 0.0, "speed_kmh": scenario.run.speed * 3.6, "partial": True,
                    "not_assessed": {"all": {"reason": "stopped before the first sample; the existing file was kept"}}, "notes": []}

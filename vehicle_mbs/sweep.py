@@ -213,20 +213,20 @@ def _bar(total: int, desc: str):
 
 
 def simulate_task(task) -> dict:
-    """Monte-Carlo task: one time-domain run of `task` = (scenario file or preset, list of
-    'section.key=value' overrides, duration [s]) over the scenario's track (its seed); the car body
-    floor accelerations [m/s^2] at run.sample_rate and the run status. (Scenario objects do not
-    pickle: the worker loads the scenario.)"""
-    from .mbs.integrate import MemorySink, simulate
+    """Monte-Carlo task: one time-domain run of the 3-D vehicle (run.physics) for `task` = (scenario
+    file or preset, list of 'section.key=value' overrides, duration [s]) over the scenario's track
+    (its seed); the car body floor accelerations [m/s^2] at run.sample_rate and the run status.
+    (Scenario objects do not pickle: the worker loads the scenario.)"""
+    from .multibody import signals
+    from .multibody.simulate import simulate_scenario
     from .scenario import load_scenario
 
     source, overrides, duration = task
     scenario = load_scenario(source, list(overrides))
-    sink = MemorySink()
-    result = simulate(scenario, sink, duration=duration, progress=False)
-    a = sink.arrays()
-    return {"time": a["time"], "carbody_acc_front": a["carbody_acc_front"], "carbody_acc_rear": a["carbody_acc_rear"],
-            "status": result.status, "wall_time": result.wall_time}
+    model, rec = simulate_scenario(scenario, duration)
+    a = signals.compute(model, rec, slice(None), scenario.vehicle.params.h_floor)
+    return {"time": rec.time, "carbody_acc_front": a["carbody_acc_front"], "carbody_acc_rear": a["carbody_acc_rear"],
+            "status": rec.status, "wall_time": rec.wall_time}
 
 
 def run_tasks(fn, tasks, scheduler: str | None = None, workers: int | None = None, progress: bool = True) -> list:

@@ -84,7 +84,7 @@ SCENARIO_FILES = {
     "sections_cant.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "curve"\nlength = "400 m"\n'
                           b'radius = "3000 m"\ndirection = "left"\ncant = "500 mm"\n',
     "sections_unit.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "straight"\nlength = 100\n',
-    "sections_lateral.toml": b'format = 1\n[[track.sections]]\nkind = "straight"\nlength = "100 m"\n',
+    "sections_lateral.toml": b'format = 1\n[run]\nmodel = "lateral"\n[[track.sections]]\nkind = "straight"\nlength = "100 m"\n',
     "design_missing.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "nowhere.csv"\n',
     "design_header.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "design_header.csv"\n',
     "design_order.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "design_order.csv"\n',
@@ -240,6 +240,9 @@ _SET_CASES = [
     ("bifurcation", "run.model=3d", "run.model"),
     ("run", "track.kick=1 kg", "track.kick"),
     ("run", "run.model=3d", "run.model"),
+    ("run", "run.model=lateral", "run.model"),  # the lateral model runs only on the profiles
+    ("run", "run.physics=some", "run.physics"),
+    ("run", "run.integrator=trapezoidal", "run.integrator"),  # not on the 3-D vehicle
     ("critical-speed", "run.speed=", "run.speed"),
     ("optimise", "run.speed=300", "run.speed"),
     ("crosscheck", "run.speed=80", "run.speed"),
@@ -359,7 +362,8 @@ _OPTION_CASES = [
     ("curving", [*CURVE, "--radii", "1000 m,-2 m"], "--radii"),
     ("curving", [*CURVE, "--speeds", "100 km/h,200 km/h", "--plot", "{out}/c.xyz"], "--plot"),
     ("curving", [*CURVE, "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.rail_profile=nowhere.txt"], "wheel_rail.rail_profile"),
-    ("sweep", ["--axis", "run.speed=160 km/h", "-o", "{out}/s.nc"], "run.model"),  # the lateral model has no per-wheel forces
+    ("sweep", ["--set", "wheel_rail.contact=profiles", "--axis", "run.speed=160 km/h", "-o", "{out}/s.nc"], "run.model"),  # auto: the lateral model, no per-wheel forces
+    ("sweep", ["--set", "run.physics=paper", "--axis", "run.speed=160 km/h", "-o", "{out}/s.nc"], "run.physics"),  # no gravity, no wheel loads
     ("sweep", [*_MB, "-o", "{out}/s.nc"], "--axis"),
     ("sweep", [*_MB, "--axis", "run.speed", "-o", "{out}/s.nc"], "--axis"),
     ("sweep", [*_MB, "--axis", "run.speed=160 km/h,", "-o", "{out}/s.nc"], "--axis"),

@@ -1,23 +1,38 @@
-"""The fast linear path (vehicle_mbs/linear/discrete.py) against the Exudyn model under linear creep:
-the same scenario on the same irregular track (TB/T 3352, seed 1, faded in over 1 s), 250 km/h (below
-the linear critical speed of 324 km/h), 5 s, step 1 ms, 200 Hz output.
+"""The fast linear path (vehicle_mbs/linear/discrete.py) against the 3-D vehicle under the paper's
+assumptions (run.physics = 'paper', whose linearisation is the eigen model's; conicity contact, linear
+Kalker creep), at small amplitude: the same scenario on the same irregular track (TB/T 3352, seed 1,
+faded in over 1 s), 250 km/h (below the linear critical speed of 324 km/h), 5 s, step 1 ms, 200 Hz
+output (issue 12, item 5).
 
-The discrete path is exact for the held input; the Exudyn run carries the error of generalized-alpha,
+The discrete path is exact for the held input; the 3-D run carries the error of generalized-alpha,
 second order in the step: the relative phase error of a mode of frequency f is about (2 pi f h)^2 / 12,
 3e-3 at the top of the excitation band (30 Hz) at 1 ms, where the frame accelerations have their
-content; the car body and wheelset signals lie lower. The stroke regularisation mass (1e-4 kg) moves
-the eigenvalues by 1e-8 relative: negligible. Measured (max |difference| / max |signal|): 2.1e-3 car
-body floor, 5.1e-3 frames, 1.2e-3 wheelsets at 1 ms; four times more at 2 ms (the difference is the
-integrator's error, and the discrete path its limit as h -> 0).
+content; the car body and wheelset signals lie lower. Beyond that the two differ by what the 3-D model
+adds to the linear equations (large-rotation kinematics: second order in the amplitude, mm and mrad
+here) and by the track input: the 3-D model reads the irregularity sampled every 5 cm along the track
+(multibody.simulate.TRACK_STEP), the discrete path the feed sampled in time (track_alignment: 1.8e-4).
+
+The two differ in one modelling term: the eigen model's lateral creepage carries the alignment rate,
+eta = (ydot - ydot_t)/V - psi (docs/model.md: y_w - y_t in both creepages); the 3-D contact computes
+the creepage on a rail fixed in space, eta = ydot/V - psi (the rail's heading cancels ydot_t/V).
+With the eigen model as it is, the signals differ by 1.2 (car body), 1.15 (frames) and 2.1 (wheelsets)
+times their maxima; with that term removed from the discrete path's input (`fixed_rail`), by 9.5e-4,
+1.2e-3 (car body front, rear), 5.5e-3 (frames) and 7.2e-4 (wheelsets) at 1 ms (measured): the
+generalized-alpha error, as the lateral model's run gave before (2.1e-3, 5.1e-3, 1.2e-3). The
+comparison is therefore made with `fixed_rail`; validation/ride_time_vs_frequency.md shows the
+difference in the ride indices.
 """
 
 import numpy as np
 import pytest
 
+import vehicle_mbs.linear.discrete as discrete
+
 from vehicle_mbs.analysis.ride import sperling_time_domain
 from vehicle_mbs.analysis.stability_criteria import assess_bogie_stability
 from vehicle_mbs.linear.discrete import simulate_linear
-from vehicle_mbs.mbs.integrate import MemorySink, StopRun, simulate
+from vehicle_mbs.multibody import signals
+from vehicle_mbs.multibody.simulate import simulate_scenario
 from vehicle_mbs.analysis.summary import SETTLE
 from vehicle_mbs.scenario import load_scenario
 
@@ -32,10 +47,25 @@ def scenario(step="1 ms"):
                                                          f"run.step={step}"])
 
 
-def exudyn(sc):
-    sink = MemorySink()
-    simulate(sc, sink, duration=DURATION, progress=False)
-    return sink.arrays()
+def exudyn(sc, duration=DURATION):
+    """The 3-D vehicle under the paper's assumptions over the scenario's track: time, status, message and the signals."""
+    model, rec = simulate_scenario(sc.with_changes(run={"model": "multibody", "physics": "paper"}), duration)
+    return {"time": rec.time, "status": rec.status, "message": rec.message,
+            **signals.compute(model, rec, slice(None), sc.vehicle.params.h_floor)}
+
+
+@pytest.fixture(scope="module")
+def fixed_rail():
+    """The discrete path's track input without the alignment rate in the lateral creepage (module docstring)."""
+    original = discrete.track_forcing
+
+    def without_rate(lm, speed, conicity=None):
+        per_alignment, per_rate = original(lm, speed, conicity)
+        return per_alignment, 0.0 * per_rate
+
+    discrete.track_forcing = without_rate
+    yield
+    discrete.track_forcing = original
 
 
 def difference(fast, ref, name):
@@ -44,7 +74,7 @@ def difference(fast, ref, name):
 
 
 @pytest.fixture(scope="module")
-def runs():
+def runs(fixed_rail):
     return {h: (simulate_linear(scenario(h), duration=DURATION), exudyn(scenario(h))) for h in ("1 ms", "2 ms")}
 
 
@@ -52,7 +82,7 @@ def test_same_samples_and_input(runs):
     fast, ref = runs["1 ms"]
     assert len(fast["time"]) == len(ref["time"])
     assert np.abs(fast["time"] - ref["time"]).max() < 1e-9
-    assert difference(fast, ref, "track_alignment") < 1e-9  # the same track feed (measured 7e-12)
+    assert difference(fast, ref, "track_alignment") < 5e-4  # the same track, sampled in time and in distance (measured 1.8e-4)
     assert fast["status"] == "complete" and fast["message"] == ""
 
 
@@ -91,15 +121,12 @@ def test_ride_check_agrees(runs):
         assert a_fast.max_rms == pytest.approx(a_ref.max_rms, rel=1e-2)
 
 
-def test_stops_at_the_flange_clearance_like_exudyn():
+def test_stops_at_the_flange_clearance_like_exudyn(fixed_rail):
     # above the linear critical speed (the default 350 km/h) both runs stop as diverged at the same
     # sample (measured: t = 2.875 s, 8.2 mm, the same message), the sample beyond the clearance kept
     sc = load_scenario("scenarios/paper_350kmh.toml")
     fast = simulate_linear(sc, duration=6.0)
-    sink = MemorySink()
-    with pytest.raises(StopRun) as stop:
-        simulate(sc, sink, duration=6.0, progress=False)
-    ref = sink.arrays()
-    assert fast["status"] == stop.value.status == "diverged"
-    assert fast["message"] == str(stop.value)
+    ref = exudyn(sc, 6.0)
+    assert fast["status"] == ref["status"] == "diverged"
+    assert fast["message"] == ref["message"]
     assert len(fast["time"]) == len(ref["time"])

@@ -9,7 +9,8 @@
 - two runs to one path at once: a valid complete trace;
 - `optimise --workers 2` killed by SIGTERM or SIGKILL: no pool worker left (children from /proc).
 
-The runs use the linear contact (fast, 8 x real time); a 600 s run is interrupted long before its end.
+The runs use the linear contact (the 3-D vehicle under the paper's assumptions); a 600 s run is
+interrupted long before its end.
 """
 
 import os

@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 
 from vehicle_mbs.multibody import forces, wheel_rail
-from vehicle_mbs.multibody.builder import FULL, PAPER, Physics, build
+from vehicle_mbs.multibody.builder import build
+from vehicle_mbs.multibody.physics import FULL, PAPER, Physics
 from vehicle_mbs.multibody.crosscheck import build_scenario, crosscheck_paper, description_of
 from vehicle_mbs.multibody.linearize import equilibrium, linearize, split
-from vehicle_mbs.mbs.linearize import eigen
+from vehicle_mbs.multibody.linearize import eigen
 from vehicle_mbs.scenario import load_scenario
 from vehicle_mbs.vehicle.toml_io import dumps, parse, read
 

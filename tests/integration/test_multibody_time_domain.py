@@ -11,7 +11,7 @@ from vehicle_mbs.multibody import track
 from vehicle_mbs.multibody.builder import FULL, STROKE_MASS, Physics
 from vehicle_mbs.multibody.crosscheck import build_scenario, description_of, hunting_3d
 from vehicle_mbs.multibody.simulate import constraint_wheel_loads, simulate
-from vehicle_mbs.analysis.multibody_growth import growth_rate, kicked_model
+from vehicle_mbs.analysis.growth import growth_rate, kicked_model
 from vehicle_mbs.scenario import load_scenario
 from vehicle_mbs.track.irregularity import TrackIrregularity
 
@@ -25,9 +25,9 @@ def sc():
 
 
 def test_kicked_run_decays_with_the_linearised_hunting_eigenvalue(sc):
-    """Step 2 ms, no numerical damping; validation/multibody_time_domain.md: 4.5e-4 at 2 ms."""
+    """Step 2 ms, no numerical damping; validation/time_domain.md (full physics): 4.5e-4 at 2 ms."""
     s_lin, _ = hunting_3d(sc, FULL, SPEED)
-    g = growth_rate(sc, FULL, SPEED, duration=3.0, step=2e-3)
+    g = growth_rate(sc, SPEED, FULL, duration=3.0, step=2e-3)
     s_fit = g.fit.nearest(s_lin)
     assert abs(s_fit - s_lin) / abs(s_lin) < 1e-3
     assert abs(s_fit.imag - s_lin.imag) / abs(s_lin.imag) < 1e-3
@@ -90,14 +90,15 @@ def test_the_track_input_reaches_every_wheel(sc):
 
 
 def test_run_command_integrates_the_3d_model(tmp_path):
-    """`vehicle-mbs run --set run.model=multibody`: a trace with the per-wheel outputs, the wheel
-    loads carrying the vehicle's weight, and the summary of the lateral model's trace."""
+    """`vehicle-mbs run --set run.physics=full` (the 3-D vehicle is the default with conicity contact): a
+    trace with the per-wheel outputs, the wheel loads carrying the vehicle's weight, and the summary of
+    the lateral model's trace."""
     import xarray as xr
 
     from vehicle_mbs.cli import main
 
     out = tmp_path / "r3d.h5"
-    status = main(["run", "--set", "run.model=multibody", "--set", 'run.duration="1 s"', "--set", "track.irregularity=tbt3352",
+    status = main(["run", "--set", "run.physics=full", "--set", 'run.duration="1 s"', "--set", "track.irregularity=tbt3352",
                    "-o", str(out), "--no-progress"])
     assert status == 0
     ds = xr.load_dataset(out, engine="h5netcdf")

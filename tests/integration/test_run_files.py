@@ -34,7 +34,7 @@ def test_complete_run_opens_in_xarray(tmp_path, default_scenario_path):
     assert ds.attrs["status"] == "complete" and "scenario_text" in ds.attrs and "package_versions" in ds.attrs
     assert ds.attrs["Conventions"] == "CF-1.8" and " run " in ds.attrs["history"] and "vehicle_mbs 0." in ds.attrs["history"]
     assert "distance" in ds["frame_acc"].coords and float(ds["distance"][-1]) == pytest.approx(300 / 3.6 * float(ds["time"][-1]))
-    assert list(ds["dof"].values[:3]) == ["carbody.y", "carbody.psi", "carbody.phi"]
+    assert list(ds["dof"].values[:6]) == [f"carbody.{c}" for c in ("x", "y", "z", "phi", "theta", "psi")]
     assert ds["q"].dims == ("time", "dof") and ds["time"].attrs["units"] == "s"
     for name in ("track_alignment", "track_cross_level", "track_gauge", "carbody_acc_front", "frame_acc", "yaw_damper_force"):
         assert ds[name].attrs["units"] and ds[name].attrs["long_name"]

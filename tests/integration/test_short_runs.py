@@ -1,8 +1,10 @@
 """Every run gets a summary and a plot, however short, diverged or interrupted (issue 11, item 2).
 
 The runs use the paper's linear contact (wheel_rail.contact = 'conicity', linear Kalker creep) so
-that the stop times do not depend on the default scenario's contact choice: the divergence at
-450 km/h after a 3 mm kick reaches the 8 mm flange clearance at t = 0.645 s (measured).
+that the stop times do not depend on the default scenario's contact choice: the 3-D vehicle under the
+paper's assumptions (the default run.model and run.physics). The divergence at 450 km/h after a 3 mm
+kick reaches the 8 mm flange clearance at t = 0.645 s, 8.8 mm (measured; the lateral model stops at
+the same sample with the same excursion).
 """
 
 import os
@@ -12,7 +14,7 @@ import matplotlib.image
 import pytest
 
 from vehicle_mbs import cli
-from vehicle_mbs.mbs import integrate
+from vehicle_mbs.multibody.wheel_rail import ConicityContact
 from vehicle_mbs.results.trace import read_trace
 
 pytestmark = pytest.mark.integration
@@ -57,17 +59,17 @@ def test_divergence_at_0_6_s(tmp_path, capsys):
 
 def test_interruption_at_0_3_s(tmp_path, capsys, monkeypatch):
     """Ctrl-C at t = 0.3 s simulated: SIGINT sent to this process from inside the time loop (the
-    track feed is read at every recorded step)."""
-    wheel = integrate.TrackFeed.wheel
+    contact is evaluated at every recorded sample)."""
+    evaluate = ConicityContact.evaluate
     sent = []
 
-    def wheel_then_interrupt(self, j, t):
+    def evaluate_then_interrupt(self, t, *args):
         if t >= 0.3 and not sent:
             sent.append(t)
             os.kill(os.getpid(), signal.SIGINT)
-        return wheel(self, j, t)
+        return evaluate(self, t, *args)
 
-    monkeypatch.setattr(integrate.TrackFeed, "wheel", wheel_then_interrupt)
+    monkeypatch.setattr(ConicityContact, "evaluate", evaluate_then_interrupt)
     code, text, trace = run_cli(tmp_path, capsys, "run.duration=10 s")
     assert code == 130 and text.startswith("run interrupted: interrupted by the user (Ctrl-C)")
     assert trace.status == "interrupted" and 0.29 <= trace["time"][-1] < 0.35

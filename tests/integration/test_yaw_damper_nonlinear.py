@@ -64,11 +64,13 @@ def test_options_above_small_motions_keep_the_linearisation(model):
 
 
 def test_kicked_run_below_blow_off_equals_the_linear_run():
-    # implicit time integration with the user force: a 1 mm kick stays far below a 1 MN blow-off and
-    # a 1 m stroke limit, so the trace equals the linear one (bound 1e-6 of the peak; measured 3e-11)
+    # implicit time integration with the user force (the lateral model runs on profiles): a 1 mm kick
+    # stays far below a 1 MN blow-off and a 1 m stroke limit, so the trace equals the one without the
+    # options (bound 1e-6 of the peak)
     def run(*sets):
         sink = MemorySink()
-        simulate(scenario("run.speed=300 km/h", "track.kick=1e-3", *sets), sink, duration=1.0, progress=False)
+        simulate(scenario("run.speed=300 km/h", "track.kick=1e-3", "wheel_rail.contact=profiles", *sets), sink, duration=1.0,
+                 progress=False)
         return sink.arrays()
 
     a = run()

@@ -51,7 +51,7 @@ def history(scenario, speed_of, duration: float, kick: float = 0.0, initial=None
     vehicle_mbs.motion) for `duration` [s] from wheelset 1 kicked by `kick` [m] or from `initial`
     (the state an earlier run of the same model returned). Returns t [s], y_1 [m], V(t) [m/s] and
     the final state."""
-    if scenario.run.model == "multibody":
+    if scenario.time_domain_model == "multibody":
         from ..multibody.bifurcation import history as multibody
 
         return multibody(scenario, speed_of, duration, kick, initial=initial)
@@ -166,7 +166,7 @@ def bifurcation(scenario, v_start: float | None = None, v_end: float = 100 / 3.6
                        v_lin_eq, float(lam0), lam_eq, a_fold,
                        {"v_start_kmh": round(v_start * 3.6, 1), "v_end_kmh": round(v_end * 3.6, 1), "rate_kmh_per_s": round(rate * 3.6, 3),
                         "hold_s": hold, "kick_mm": kick * 1e3, "threshold_mm": threshold * 1e3, "creep": scenario.wheel_rail.creep,
-                        "friction": scenario.wheel_rail.friction, "step_s": scenario.run.step, "model": scenario.run.model,
+                        "friction": scenario.wheel_rail.friction, "step_s": scenario.run.step, "model": scenario.time_domain_model,
                         "notes": notes})
 
 

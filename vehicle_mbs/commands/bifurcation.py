@@ -117,7 +117,7 @@ def run(args, scenario) -> dict:
             summary["bracket_runs"] = [{"speed_kmh": round(v * 3.6, 2), "final_amplitude_mm": round(a * 1e3, 3), "verdict": d}
                                        for v, a, d in zip(bracket.speed, bracket.amplitude, bracket.verdict)]
     if args.plot or scenario.output.plots:
-        fig = plot_bifurcation(result, title=f"bifurcation ({sc.run.model} model) on {sc.wheel_rail.wheel_profile}/{sc.wheel_rail.rail_profile}, "
+        fig = plot_bifurcation(result, title=f"bifurcation ({sc.time_domain_model} model) on {sc.wheel_rail.wheel_profile}/{sc.wheel_rail.rail_profile}, "
                                               f"{sc.wheel_rail.creep} creep, friction {sc.wheel_rail.friction:g}", bracket=bracket)
         summary["plot"] = save_figure(fig, args.plot or out_dir / "bifurcation.png")
     return summary

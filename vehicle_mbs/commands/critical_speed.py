@@ -7,7 +7,8 @@ from ..linear.stability import critical_speed
 
 def add_arguments(parser):
     parser.add_argument("--method", choices=["eigen", "time-domain"], default="eigen",
-                        help="eigen: linear model (default); time-domain: growth rate of kicked Exudyn runs, bracketed")
+                        help="eigen: linear model (default); time-domain: growth rate of kicked runs of the 3-D vehicle "
+                             "under the paper's assumptions (its linearisation is the eigen model), bracketed")
     parser.add_argument("--excitation", choices=["kick", "track"], default="kick", help="time-domain excitation (default: %(default)s)")
 
 

@@ -16,10 +16,11 @@ from __future__ import annotations
 import math
 
 from ..errors import ScenarioError
+from ..multibody.physics import PHYSICS
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--physics", choices=("paper", "full"), default="paper",
+    parser.add_argument("--physics", choices=tuple(PHYSICS), default="paper",
                         help="paper: agreement under the paper's assumptions; full: term-by-term effect of what they leave out")
     parser.add_argument("--tolerance", type=float, default=1e-6,
                         help="largest allowed relative eigenvalue difference [-] with --physics paper (default: %(default)g)")

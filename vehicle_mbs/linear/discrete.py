@@ -22,7 +22,7 @@ exactly, with Phi, Gamma0, Gamma1 the blocks of expm(h [[A, B, 0], [0, 0, I/h], 
 row). No integration error: the only approximation is the input's linear interpolation between its
 samples, the same the Exudyn model's contact law makes at the same step.
 
-Outputs y_k = C x_k + D w_k: the signals of :class:`vehicle_mbs.mbs.integrate.Signals` that the
+Outputs y_k = C x_k + D w_k: the signals of a run's trace (vehicle_mbs.multibody.signals) that the
 linear model has (car body floor accelerations front/rear, frame accelerations, wheelset lateral
 displacement relative to the track, the alignment at the leading wheelset); accelerations from the
 state equation (qdd = A_2 x + B_2 w), not by differences.
@@ -244,7 +244,7 @@ def simulate_linear(scenario, duration: float | None = None, track=None, step: f
     wheel_rail.flange_clearance from the track (the linear contact no longer holds there).
     """
     from ..layout import wheelset_positions
-    from ..mbs.integrate import TrackFeed, track_feed  # the Exudyn run's own feed; imported here, it loads exudyn
+    from ..track.feed import TrackFeed, track_feed
 
     check_linear(scenario)
     run = scenario.run

@@ -1,11 +1,12 @@
-"""Time integration of the Exudyn model: track input, solver settings, recording, stop conditions.
+"""Time integration of the lateral Exudyn model on real profiles (wheel_rail.contact = 'profiles';
+runs with conicity contact are the 3-D vehicle's, vehicle_mbs.multibody.simulate): track input,
+solver settings, recording, stop conditions.
 
 The solver owns the time loop. A pre-step user function records the state every `stride` steps
 into a block buffer that is flushed to a sink (the HDF5 trace writer, or memory) a block at a
 time, so memory stays flat on long runs; it also stops the run (returning False to Exudyn) on
-Ctrl-C, SIGTERM or divergence: a NaN, or a wheelset further than `wheel_rail.flange_clearance` from the
-track centre line (the linear contact model does not hold there; with wheel_rail.contact =
-'profiles', flange contact is modelled and the limit is DERAILMENT_FACTOR times the clearance).
+Ctrl-C, SIGTERM or divergence: a NaN, or a wheelset further than DERAILMENT_FACTOR times
+`wheel_rail.flange_clearance` from the track centre line (flange contact itself is modelled).
 
 Units: SI (s, m, rad, N); `run.step` [s], `run.sample_rate` [Hz].
 """
@@ -21,10 +22,10 @@ import exudyn as exu
 import numpy as np
 
 from ..integrators import INTEGRATORS
-from ..layout import all_yaw_dampers, wheelset_positions
-from .builder import MBSModel, build_model, linear_kalker
+from ..layout import all_yaw_dampers
+from ..track.feed import TrackFeed, track_feed
+from .builder import MBSModel, build_model
 from .elements import YawDamperLimits
-from .wheel_rail import TrackedLinearKalker
 
 #: Mass [kg] given to each Maxwell stroke in time integration. With a massless stroke Exudyn cannot
 #: compute initial accelerations and starts from zero ones (first-order start); 1e-4 kg moves the
@@ -37,13 +38,9 @@ SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTE
 #: hunting band practically untouched (see validation/step_convergence.md).
 SPECTRAL_RADIUS = 0.9
 BLOCK_ROWS = 2000
-#: With wheel_rail.contact = 'profiles' a run has diverged when a wheelset is more than this many
-#: flange clearances from the track centre line (flange contact itself is modelled).
+#: A run has diverged when a wheelset is more than this many flange clearances from the track
+#: centre line (flange contact itself is modelled).
 DERAILMENT_FACTOR = 2.0
-#: The track irregularity is faded in along the first FADE_IN [s] of running (a raised-cosine ramp
-#: of the profile from x = 0 to x = V FADE_IN), so that the vehicle starts centred on a centred
-#: track without a start transient.
-FADE_IN = 1.0
 
 
 class StopRun(Exception):
@@ -56,101 +53,6 @@ class StopRun(Exception):
         self.status = status
         self.result = result
         self.signum = signum
-
-
-class TrackFeed:
-    """The track input of every wheelset, evaluated from the irregularity block by block in time.
-
-    Wheelset j runs (x_1 - x_j) behind the leading one (:func:`vehicle_mbs.track.wheelset_inputs`).
-    The profile is faded in over the first FADE_IN seconds of running and, after `end_at`, out to a
-    perfect track. `wheel(j, t)` serves the contact laws (linear interpolation in the current block
-    of BLOCK_STEPS steps, Python floats for speed); `inputs(t)` and `lead(t)` evaluate arrays.
-    Alignment [m], rates [m/s], time [s].
-    """
-
-    BLOCK_STEPS = 4096
-
-    def __init__(self, irregularity, positions, speed: float, dt: float, duration: float):
-        self.irr = irregularity
-        self.behind = positions[0] - np.asarray(positions, dtype=float)
-        self.speed, self.dt = speed, dt
-        self.t_max = duration + 2 * dt  # blocks do not reach past the run (nor the realised track)
-        self.scale = 1.0
-        self.t_end = None
-        self._k0, self._y, self._r = 0, None, None
-
-    def end_at(self, t_end: float, scale: float = 1.0) -> None:
-        """Perfect track from t_end [s] on (the input ramps to zero over 0.1 s before it); the input
-        before is multiplied by `scale` [-]."""
-        self.t_end, self.scale = t_end, scale
-
-    def _window(self, t):
-        """Fade-in over distance and fade-out in time: factor [-] and its time derivative [1/s]."""
-        x = self.speed * t[None, :] - self.behind[:, None]
-        w, dw = _ramp(x, self.speed * FADE_IN)
-        w, dw = w * self.scale, dw * self.speed * self.scale
-        if self.t_end is not None:
-            e = np.clip((self.t_end - t) / 0.1, 0.0, 1.0)
-            de = np.where((t < self.t_end) & (t > self.t_end - 0.1), -10.0, 0.0)
-            w, dw = w * e, dw * e + w * de
-        return w, dw
-
-    def inputs(self, t) -> tuple[np.ndarray, np.ndarray]:
-        """Alignment [m] and its rate [m/s] at every wheelset, (n_wheelsets, len(t))."""
-        t = np.asarray(t, dtype=float)
-        if self.irr is None:
-            zeros = np.zeros((len(self.behind), len(t)))
-            return zeros, zeros.copy()
-        x = self.speed * t[None, :] - self.behind[:, None]
-        z = self.irr.at(x, ("alignment",))["alignment"]
-        dz = self.irr.rate(x, self.speed, ("alignment",))["alignment"]
-        w, dw = self._window(t)
-        return z * w, dz * w + z * dw
-
-    def lead(self, t) -> dict:
-        """Alignment, cross level and gauge [m] at the leading wheelset at times t [s]."""
-        t = np.asarray(t, dtype=float)
-        if self.irr is None:
-            return {k: np.zeros(len(t)) for k in ("alignment", "cross_level", "gauge")}
-        w = self._window(t)[0][0]
-        return {k: v * w for k, v in self.irr.at(self.speed * t, ("alignment", "cross_level", "gauge")).items()}
-
-    def wheel(self, j: int, t: float) -> tuple[float, float]:
-        """Alignment [m] and rate [m/s] under wheelset j (0-based) at time t [s]."""
-        if self.irr is None:
-            return 0.0, 0.0
-        x = t / self.dt
-        k = int(x)
-        if self._y is None or not self._k0 <= k < self._k0 + self.BLOCK_STEPS - 1:
-            self._k0 = max(k - 1, 0)
-            y, r = self.inputs(np.minimum((self._k0 + np.arange(self.BLOCK_STEPS)) * self.dt, self.t_max))
-            self._y, self._r = y.tolist(), r.tolist()
-        i, w = k - self._k0, x - k
-        y, r = self._y[j], self._r[j]
-        return y[i] + w * (y[i + 1] - y[i]), r[i] + w * (r[i + 1] - r[i])
-
-
-def track_feed(scenario, duration: float) -> TrackFeed:
-    """The scenario's track input over `duration` [s] of running."""
-    from ..track import from_scenario
-
-    p = scenario.vehicle.params
-    V = scenario.run.speed
-    xw = wheelset_positions(p)
-    if scenario.track.irregularity == "none":
-        irr = None
-    elif scenario.track.irregularity == "file":
-        irr = from_scenario(scenario)
-    else:
-        irr = from_scenario(scenario, length=V * duration + (xw[0] - xw[-1]) + 100.0)
-    return TrackFeed(irr, xw, V, scenario.run.step, duration)
-
-
-def _ramp(x, length):
-    """Raised-cosine ramp from 0 at x <= 0 to 1 at x >= length [m], and its derivative [1/m]."""
-    u = np.clip(x / length, 0.0, 1.0)
-    inside = (x > 0) & (x < length)
-    return 0.5 - 0.5 * np.cos(np.pi * u), np.where(inside, 0.5 * np.pi / length * np.sin(np.pi * u), 0.0)
 
 
 def solver_settings(scenario, duration: float) -> exu.SimulationSettings:
@@ -309,12 +211,10 @@ class RunResult:
         return self.simulated_time / self.wall_time if self.wall_time > 0 else math.inf
 
 
-def simulate(scenario, sink, duration: float | None = None, progress: bool = True, excitation_end: float | None = None,
-             excitation_scale: float = 1.0) -> RunResult:
+def simulate(scenario, sink, duration: float | None = None, progress: bool = True, excitation_end: float | None = None) -> RunResult:
     """Integrate `scenario` for `duration` [s] (default run.duration), appending samples to `sink`.
 
-    excitation_end [s]: if given, the track is perfect from then on (a transient excitation), and
-    the irregularity before it is multiplied by excitation_scale [-].
+    excitation_end [s]: if given, the track is perfect from then on (a transient excitation).
     Raises StopRun after recording what was computed if the run is interrupted or diverges.
     """
     run = scenario.run
@@ -323,16 +223,11 @@ def simulate(scenario, sink, duration: float | None = None, progress: bool = Tru
     stride = max(1, int(round(1.0 / (run.sample_rate * dt))))
     track = track_feed(scenario, duration)
     if excitation_end is not None:
-        track.end_at(excitation_end, excitation_scale)
+        track.end_at(excitation_end)
 
-    def contact(sc, j):
-        if sc.wheel_rail.contact == "profiles":
-            from .nonlinear_contact import nonlinear_contact
+    from .nonlinear_contact import nonlinear_contact
 
-            return nonlinear_contact(sc, j, feed=track)
-        return TrackedLinearKalker(linear_kalker(sc, j), track, j - 1)
-
-    model = build_model(scenario, stroke_mass=STROKE_MASS, contact=contact)
+    model = build_model(scenario, stroke_mass=STROKE_MASS, contact=lambda sc, j: nonlinear_contact(sc, j, feed=track))
     mbs = model.mbs
     if scenario.track.kick and "wheelset1.y" in model.coordinates:
         node = model.nodes["wheelset1"]
@@ -344,11 +239,9 @@ def simulate(scenario, sink, duration: float | None = None, progress: bool = Tru
     order = np.array(model.order)
     n = model.layout.n
     wheel_cols = [model.layout.dofs.index(f"wheelset{j}.y") for j in (1, 2, 3, 4) if f"wheelset{j}.y" in model.layout.dofs]
-    clearance = scenario.wheel_rail.flange_clearance
-    if scenario.wheel_rail.contact == "profiles":
-        # flange contact is modelled (flange spring, nonlinear_contact.py): only a wheelset beyond
-        # DERAILMENT_FACTOR x the clearance (a derailment-like excursion) counts as diverged
-        clearance = DERAILMENT_FACTOR * clearance
+    # flange contact is modelled (flange spring, nonlinear_contact.py): only a wheelset beyond
+    # DERAILMENT_FACTOR x the clearance (a derailment-like excursion) counts as diverged
+    clearance = DERAILMENT_FACTOR * scenario.wheel_rail.flange_clearance
     signals = Signals(model, scenario, track)
     buf_t = np.empty(BLOCK_ROWS)
     buf = np.empty((3, BLOCK_ROWS, n))

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import exudyn as exu
 import numpy as np
-import scipy.linalg
 from scipy.optimize import linear_sum_assignment
 
+from ..multibody.linearize import eigen, mac
 from .builder import MBSModel, build_model
 
 #: relative step of Exudyn's numerical Jacobian (step = epsilon * max(|q|, 0.01)); see docs/performance.md
@@ -26,32 +26,6 @@ def linearize(model: MBSModel, speed: float, relative_epsilon: float = RELATIVE_
     M, K, D = model.mbs.ComputeLinearizedSystem(settings, autoAssemble=False)
     ix = np.ix_(model.order, model.order)
     return np.asarray(M)[ix], np.asarray(K)[ix], np.asarray(D)[ix]
-
-
-def eigen(M, K, D):
-    """Finite eigenvalues s [1/s] and q-part eigenvectors (columns) of M q'' + D q' + K q = 0.
-
-    Solves the generalized problem A z = s E z of the first-order form z = [x, x'], q = S x, with
-    A = [[0, I], [-S K S, -S D S]], E = diag(I, S M S) and S = diag(|K_jj|^-1/2): without this
-    scaling QZ erred by up to 2.4e-7 relative on a slow car body mode. M may be singular (massless
-    coordinates): its N - rank(M) infinite eigenvalues are dropped.
-    """
-    n = M.shape[0]
-    scale = np.sqrt(np.abs(np.diag(K)))
-    scale[scale == 0.0] = 1.0
-    S = np.diag(1.0 / scale)
-    I, Z = np.eye(n), np.zeros((n, n))
-    A = np.block([[Z, I], [-S @ K @ S, -S @ D @ S]])
-    E = np.block([[I, Z], [Z, S @ M @ S]])
-    (alpha, beta), vectors = scipy.linalg.eig(A, E, homogeneous_eigvals=True)
-    n_infinite = n - np.linalg.matrix_rank(M)
-    finite = np.argsort(np.abs(beta) / np.hypot(np.abs(alpha), np.abs(beta)))[n_infinite:]
-    return alpha[finite] / beta[finite], S @ vectors[:n, finite]
-
-
-def mac(a, b) -> float:
-    """Modal assurance criterion |a^H b|^2 / (|a|^2 |b|^2) of two complex shapes."""
-    return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
 
 
 def crosscheck(scenario, tolerance: float = 1e-6) -> dict:

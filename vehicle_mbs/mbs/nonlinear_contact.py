@@ -4,7 +4,7 @@
 Model (per wheelset, straight track, SI units)
 ---------------------------------------------
 u = y - y_t [m] is the wheelset's lateral displacement relative to the track alignment y_t(t)
-(`feed.wheel(index, t)`, as in `TrackedLinearKalker`), u' = ydot - ydot_t [m/s]. The rigid contact
+(`feed.wheel(index, t)` of vehicle_mbs.track.feed.TrackFeed), u' = ydot - ydot_t [m/s]. The rigid contact
 geometry of `vehicle_mbs.contact.geometry.ContactTable` is interpolated at u (geometry clamped at
 the flange contact shift, see below): rolling radii r_L, r_R, contact angles delta_L, delta_R (to
 the track plane, positive when the normal on the wheel points towards the track centre), lateral
@@ -305,7 +305,8 @@ def linearisation_check(scenario, speed: float | None = None, gravity: bool = Fa
     from ..linear.modes import compute_modes
     from ..scenario import load_scenario
     from .builder import build_model
-    from .linearize import eigen, linearize
+    from ..multibody.linearize import eigen
+    from .linearize import linearize
 
     V = scenario.run.speed if speed is None else float(speed)
     eq = profile_table(scenario).linear_equivalent()

@@ -53,24 +53,3 @@ def add_wheel_rail(asm: Assembly, j: int, contact: ContactLaw) -> int | None:
     number = asm.mbs.AddObject(eii.ObjectGenericODE2(name=f"wheel_rail{j}", nodeNumbers=[asm.nodes[name]], forceUserFunction=force))
     asm.objects["wheel_rail"].append(number)
     return number
-
-
-class TrackedLinearKalker(LinearKalker):
-    """Linear Kalker creep relative to the track: the lateral alignment y_t(t) [m] under this wheelset
-    and its rate [m/s] enter the creepages, F_y = -2 f_eta ((ydot - ydot_t)/V - psi),
-    M_z = -2 f_xi l_0 (l_0 psidot/V + lambda (y - y_t)/r_0).
-
-    `feed.wheel(index, t)` gives (y_t, ydot_t) of this wheelset (index 0-based) at time t [s].
-    """
-
-    def __init__(self, base: LinearKalker, feed, index: int):
-        super().__init__(base.f_xi, base.f_eta, base.l_0, base.r_0, base.conicity, base.speed)
-        self.feed, self.index = feed, index
-
-    def forces(self, y, psi, ydot, psidot, t):
-        y_t, ydot_t = self.feed.wheel(self.index, t)
-        return super().forces(y - y_t, psi, ydot - ydot_t, psidot, t)
-
-    def forces_array(self, u, psi, udot, psidot):
-        """F_y [N], M_z [N*m] for arrays of motion relative to the track (u = y - y_t [m], its rate)."""
-        return LinearKalker.forces(self, u, psi, udot, psidot, 0.0)

@@ -42,6 +42,7 @@ import numpy as np
 
 from ..vehicle.description import MOTIONS, TRACK, VehicleDescription
 from .forces import AxialElements, AxialSpec
+from .physics import FULL, PAPER, Physics  # noqa: F401 (the builder's options; imported from here by its users)
 from .profile_contact import ProfileContact, ProfileSetup
 from .trolley import ROTATIONS, TRANSLATIONS, Trolleys
 from .wheel_rail import ConicityContact
@@ -52,33 +53,6 @@ NATIVE = ("bushing", "spring_damper", "torsion_bar")
 AXIAL = ("yaw_damper", "maxwell", "bump_stop")
 #: Mass [kg] of each Maxwell stroke in time integration only (consistent initial accelerations).
 STROKE_MASS = 1e-4
-
-
-@dataclass(frozen=True)
-class Physics:
-    """Which physical effects the 3-D model includes.
-
-    gravity: weight of every body (and the suspension preloads that carry it); normal: 'rigid'
-    (wheelset bounce and roll held by constraints, the paper's assumption) or 'elastic' (contact
-    stiffness k_r per wheel); gyroscopic: the wheelsets' spin gyroscopic moment; roll_creepage: the
-    wheelset's roll rate in the contact points' velocity (only felt when the roll is free); spin:
-    the spin creepage's share of the creep forces on profile contact (False: Kalker's f23 = 0).
-    """
-
-    gravity: bool = True
-    normal: str = "elastic"
-    gyroscopic: bool = True
-    roll_creepage: bool = True
-    spin: bool = True
-
-    def as_dict(self) -> dict:
-        return {"gravity": self.gravity, "normal": self.normal, "gyroscopic": self.gyroscopic, "roll_creepage": self.roll_creepage,
-                "spin": self.spin}
-
-
-#: The paper's assumptions (section 3.1): no gravity effects, rigid normal contact, no gyroscopic moment.
-PAPER = Physics(gravity=False, normal="rigid", gyroscopic=False)
-FULL = Physics()
 
 
 @dataclass

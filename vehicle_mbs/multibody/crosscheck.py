@@ -23,10 +23,10 @@ from scipy.optimize import brentq, linear_sum_assignment
 from ..contact.geometry import table_from_scenario
 from ..linear.assembly import LinearModel
 from ..linear.modes import compute_modes, participation, select_hunting
-from ..mbs.linearize import mac
 from ..vehicle.paper import from_parameter_set
-from .builder import FULL, PAPER, Physics, build
-from .linearize import equilibrium, lateral_eigen
+from .builder import build
+from .linearize import equilibrium, lateral_eigen, mac
+from .physics import FULL, PAPER, Physics
 from .profile_contact import ProfileSetup
 
 #: modes compared: all below this frequency [Hz] (real eigenvalues included)

@@ -1,4 +1,4 @@
-"""Static equilibrium, Exudyn's linearisation of the 3-D vehicle, and its lateral (antisymmetric) part.
+"""Static equilibrium, Exudyn's linearisation of the 3-D vehicle, its lateral (antisymmetric) part, eigenvalues.
 
 - `equilibrium(model)`: levelling preloads (`builder` docstring), then Exudyn's static solver
   (SolveStatic; the running velocities stay in the user functions: Exudyn passes the initial
@@ -15,17 +15,44 @@
   symmetric ones (longitudinal, vertical, pitch). The mirror y -> -y flips the y, roll and yaw
   coordinates, the Maxwell strokes across the centre line, and swaps the yaw dampers of the left
   and right sides; its -1 eigenspace in the reduced coordinates gives the lateral block.
+- `eigen(M, K, D)`: scaled QZ of a second-order system (also the lateral model's, mbs.linearize);
+  `mac(a, b)`: the modal assurance criterion.
 """
 
 from __future__ import annotations
 
 import exudyn as exu
 import numpy as np
-
-from ..mbs.linearize import eigen
+import scipy.linalg
 
 #: relative step of Exudyn's numerical Jacobian (exudyn-notes: 1e-7 .. 1e-5 gave <= 4e-10 errors)
 RELATIVE_EPSILON = 1e-6
+
+
+def eigen(M, K, D):
+    """Finite eigenvalues s [1/s] and q-part eigenvectors (columns) of M q'' + D q' + K q = 0.
+
+    Solves the generalized problem A z = s E z of the first-order form z = [x, x'], q = S x, with
+    A = [[0, I], [-S K S, -S D S]], E = diag(I, S M S) and S = diag(|K_jj|^-1/2): without this
+    scaling QZ erred by up to 2.4e-7 relative on a slow car body mode. M may be singular (massless
+    coordinates): its N - rank(M) infinite eigenvalues are dropped.
+    """
+    n = M.shape[0]
+    scale = np.sqrt(np.abs(np.diag(K)))
+    scale[scale == 0.0] = 1.0
+    S = np.diag(1.0 / scale)
+    I, Z = np.eye(n), np.zeros((n, n))
+    A = np.block([[Z, I], [-S @ K @ S, -S @ D @ S]])
+    E = np.block([[I, Z], [Z, S @ M @ S]])
+    (alpha, beta), vectors = scipy.linalg.eig(A, E, homogeneous_eigvals=True)
+    n_infinite = n - np.linalg.matrix_rank(M)
+    finite = np.argsort(np.abs(beta) / np.hypot(np.abs(alpha), np.abs(beta)))[n_infinite:]
+    return alpha[finite] / beta[finite], S @ vectors[:n, finite]
+
+
+def mac(a, b) -> float:
+    """Modal assurance criterion |a^H b|^2 / (|a|^2 |b|^2) of two complex shapes."""
+    return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
 
 
 def settings(relative_epsilon: float = RELATIVE_EPSILON) -> exu.SimulationSettings:

@@ -39,6 +39,14 @@ from . import track
 from .builder import set_track
 
 SOLVERS = {name: getattr(exu.DynamicSolverType, member) for name, member in INTEGRATORS.items()}
+#: samples handed to simulate's on_block at a time
+BLOCK_ROWS = 2000
+#: Newton's absolute residual tolerance [N] without gravity: Exudyn's default 1e-10 lies below the
+#: rounding floor of the residual in absolute coordinates (k x eps, x = V t), which the relative
+#: tolerance alone never meets when the residual starts at that floor (no gravity, no excitation: the
+#: solver failed at t = 0.015 s). With gravity the default is kept (1e-3 there moved the kicked-run
+#: decay rate by 0.007 1/s, docs/performance.md).
+ABSOLUTE_TOLERANCE_NO_GRAVITY = 1e-3
 
 
 @dataclass
@@ -46,7 +54,8 @@ class Record:
     """A 3-D run: time [s] (samples), q, qd, qdd (samples x coordinates, labels `labels`), per wheel
     (samples x wheelsets x 2, L then R) wheel load Q [N], lateral force Y [N] (on the wheelset, track
     frame), creepages xi, eta [-]; wheelset lateral position relative to the track [m]
-    (samples x wheelsets); status ('complete', 'diverged', 'interrupted'), message, wall time [s]."""
+    (samples x wheelsets); status ('complete', 'diverged', 'interrupted'), message, wall time [s], the
+    signal that interrupted the run (or None), and the simulated time [s] (the time of the last sample)."""
 
     time: np.ndarray
     q: np.ndarray
@@ -62,19 +71,20 @@ class Record:
     message: str
     wall_time: float
     signal: int | None = None
+    simulated_time: float = 0.0
 
     def series(self, label: str) -> np.ndarray:
         return self.q[:, self.labels.index(label)]
 
     @property
     def real_time_factor(self) -> float:
-        return (self.time[-1] - self.time[0]) / self.wall_time if self.wall_time > 0 and len(self.time) > 1 else math.inf
+        return self.simulated_time / self.wall_time if self.wall_time > 0 else math.inf
 
 
-def set_scenario_track(model, scenario, duration: float) -> None:
+def set_scenario_track(model, scenario, duration: float, stretch: float | None = None, scale: float = 1.0) -> None:
     """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: its design
     (track.sections or track.design; straight without) with the irregularity, from s = -(wheelbase
-    spread) - 10 m to V duration + 10 m (multibody.track)."""
+    spread) - 10 m to V duration + 10 m (multibody.track; stretch [m] and scale [-] as in track.laid)."""
     from ..track import from_scenario
     from ..track.design import from_scenario as design_of
 
@@ -82,17 +92,22 @@ def set_scenario_track(model, scenario, duration: float) -> None:
     if scenario.track.irregularity == "none" and design is None:
         return
     irr = None if scenario.track.irregularity == "none" else from_scenario(scenario)
-    set_design_track(model, design, irr, duration)
+    set_design_track(model, design, irr, duration, stretch, scale)
 
 
-def set_design_track(model, design, irregularity, duration: float) -> None:
+def set_design_track(model, design, irregularity, duration: float, stretch: float | None = None, scale: float = 1.0) -> None:
     """Put `model` on `design` (vehicle_mbs.track.design.Design or None) with `irregularity` (or None)
-    for a run of `duration` [s], s = 0 at the leading wheelset's start."""
+    for a run of `duration` [s], s = 0 at the leading wheelset's start (stretch, scale: track.laid)."""
     lead = leading_wheelset(model)
-    bodies = {b.name: b for b in model.description.bodies}
-    spread = bodies[lead].cg[0] - min(bodies[w.body].cg[0] for w in model.description.wheelsets)
-    table = track.laid(design, irregularity, model.speed, -spread - 10.0, model.speed * duration + 10.0, bodies[lead].cg[0])
+    table = track.laid(design, irregularity, model.speed, -wheelbase_spread(model) - 10.0, model.speed * duration + 10.0,
+                       model.description.body(lead).cg[0], stretch, scale)
     set_track(model, table)
+
+
+def wheelbase_spread(model) -> float:
+    """Distance [m] from the leading to the last wheelset."""
+    xs = [model.description.body(w.body).cg[0] for w in model.description.wheelsets]
+    return max(xs) - min(xs)
 
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
@@ -121,15 +136,20 @@ def settings(duration: float, step: float, spectral_radius: float = 0.9, relativ
 
 def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 200.0, kick: float = 0.0, clearance: float = 0.016,
              integrator: str = "generalized-alpha", spectral_radius: float = 0.9, progress=None,
-             relative_tolerance: float = 1e-6) -> Record:
+             relative_tolerance: float = 1e-6, on_block=None) -> Record:
     """Integrate `model` (a builder.Vehicle3D in equilibrium) over `duration` [s] at `step` [s].
 
     kick [m]: initial lateral displacement of the leading wheelset (on elastic contact with the rise
     and roll of rigid contact at that shift, `contact.kick_pose`, so that the wheel loads start
     nearly unchanged); clearance [m]: a wheelset further
     than this from the track centre line stops the run as diverged; progress(k, n): called every
-    few hundred steps; relative_tolerance [-]: Newton's (`settings`).
+    few hundred steps; relative_tolerance [-]: Newton's (`settings`; without gravity the absolute
+    tolerance is ABSOLUTE_TOLERANCE_NO_GRAVITY). on_block(record): if given, receives the samples
+    BLOCK_ROWS at a time as a Record (memory stays flat on long runs), and the returned Record holds no
+    samples, only the outcome.
     """
+    if integrator == "trapezoidal":  # scenario.py refuses it with the key named
+        raise ValueError("TrapezoidalIndex2 leaves the trolleys standing (no velocity offset of Exudyn's generic joints)")
     mbs = model.mbs
     q0 = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Initial))
     lead = leading_wheelset(model)
@@ -142,17 +162,21 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
     s = settings(duration, step, spectral_radius, relative_tolerance)
+    if not model.physics.gravity:
+        s.timeIntegration.newton.absoluteTolerance = ABSOLUTE_TOLERANCE_NO_GRAVITY
     n_steps = int(s.timeIntegration.numberOfSteps)
     stride = max(1, int(round(1.0 / (sample_rate * step))))
     n = len(model.labels)
     rows = int(n_steps) // stride + 2
+    if on_block is not None:
+        rows = min(rows, BLOCK_ROWS)
     T, Q, QD, QDD = np.empty(rows), np.empty((rows, n)), np.empty((rows, n)), np.empty((rows, n))
     n_ws = len(model.description.wheelsets)
     load, lateral, xi, eta = (np.zeros((rows, n_ws, 2)) for _ in range(4))
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
-    state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0}
+    state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0, "last": 0.0}
     dt_sample = stride * step
     buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
 
@@ -173,11 +197,19 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             state["stop"] = ("diverged", f"non-finite state at t = {start:.3f} s")
             return False
         r = state["row"]
-        if r == buffers[0].shape[0]:  # more samples than planned (retried steps): grow
-            buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
+        if r == buffers[0].shape[0]:
+            if on_block is not None:  # a full block: hand it on (an error in it, e.g. a full disk, stops the run)
+                try:
+                    on_block(block(r))
+                except Exception as exc:  # noqa: BLE001 (re-raised after the solver returns)
+                    state["error"] = exc
+                    return False
+                r = state["row"] = 0
+            else:  # more samples than planned (retried steps): grow
+                buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
         Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
         Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
-        state["row"] = r + 1
+        state["row"], state["last"] = r + 1, start
         if contact is not None and n_ws:
             out = contact.evaluate(start, q[cols], QDb[r][cols])
             Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = (out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"],
@@ -187,6 +219,11 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
         if progress is not None and k % 500 == 0:
             progress(min(k, n_steps), n_steps)
         return state["stop"] is None
+
+    def block(r, status="complete", message="", wall=0.0):
+        T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r] for b in buffers)
+        return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"),
+                      state["last"])
 
     mbs.SetPreStepUserFunction(pre_step)
 
@@ -213,9 +250,13 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     status, message = ("complete", "") if state["stop"] is None else state["stop"]
     if ok is False and state["stop"] is None:
         status, message = "diverged", f"the solver failed at t = {mbs.systemData.GetTime():.3f} s"
-    r = state["row"]
-    T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r] for b in buffers)
-    return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"))
+    if "error" in state:
+        raise state["error"]
+    if on_block is None:
+        return block(state["row"], status, message, wall)
+    if state["row"]:
+        on_block(block(state["row"]))
+    return block(0, status, message, wall)
 
 
 #: Sign of Exudyn's constraint reactions during time integration relative to SolveStatic's: its
@@ -241,6 +282,23 @@ def constraint_wheel_loads(model, sign: float = 1.0) -> np.ndarray:
         M = -model.mbs.GetObjectOutput(lock["roll"], exu.OutputVariableType.TorqueLocal)[0] if "roll" in lock else 0.0  # sign: tests (off-centre car body)
         out[k] = sign * (0.5 * F + 0.5 * M / w.l0), sign * (0.5 * F - 0.5 * M / w.l0)
     return out
+
+
+def simulate_scenario(scenario, duration: float | None = None, progress=None, on_block=None):
+    """The 3-D model of `scenario` (run.physics, at run.speed) in static equilibrium, run over the
+    scenario's track for `duration` [s] (default run.duration) with its run settings, kick and flange
+    clearance: (model, Record); progress and on_block as in simulate."""
+    from .builder import STROKE_MASS
+    from .crosscheck import build_scenario
+    from .physics import PHYSICS
+
+    run = scenario.run
+    duration = run.duration if duration is None else duration
+    model = build_scenario(scenario, PHYSICS[run.physics], stroke_mass=STROKE_MASS)
+    set_scenario_track(model, scenario, duration)
+    rec = simulate(model, duration, run.step, run.sample_rate, kick=scenario.track.kick, clearance=scenario.wheel_rail.flange_clearance,
+                   integrator=run.integrator, progress=progress, on_block=on_block)
+    return model, rec
 
 
 def leading_wheelset(model):

@@ -29,8 +29,10 @@ import numpy as np
 ROWS = ("X", "Y", "Z", "heading", "roll", "gauge")
 #: Sampling step along the distance [m]
 STEP = 0.05
-#: The irregularity fades in along the first FADE_IN seconds of running [s]
-FADE_IN = 1.0
+from ..track.feed import FADE_IN  # noqa: E402 (the irregularity fades in along the first FADE_IN seconds of running, as in the lateral model)
+
+#: The irregularity fades out along the FADE_OUT seconds of running before the end of an irregular stretch [s]
+FADE_OUT = 0.1
 #: Lateral distance [m] between the rails' running points over which cross level and cant are
 #: measured (standard gauge, 1500 mm: assumed, as EN 13848-1 and the Chinese track standards use it).
 RAIL_SPACING = 1.5
@@ -89,12 +91,17 @@ def straight(irregularity, speed: float, start: float, end: float, s_origin: flo
     return laid(None, irregularity, speed, start, end, s_origin)
 
 
-def laid(design, irregularity, speed: float, start: float, end: float, s_origin: float) -> TrackTable:
+def laid(design, irregularity, speed: float, start: float, end: float, s_origin: float, stretch: float | None = None,
+         scale: float = 1.0) -> TrackTable:
     """The track of `design` (a vehicle_mbs.track.design.Design; None: straight along x) with
     `irregularity` (a vehicle_mbs.track.TrackIrregularity or None) over s in [start, end] [m]
     (clipped to where a non-periodic irregularity is defined), the irregularity faded in over
     s = 0 .. speed * FADE_IN [m/s * s]: the alignment along the design's normal (the heading gets
-    its slope), the vertical level along z, the roll atan(cant / RAIL_SPACING) plus the cross level's."""
+    its slope), the vertical level along z, the roll atan(cant / RAIL_SPACING) plus the cross level's.
+
+    An irregular stretch (the transient excitation of time-domain stability runs): stretch [m], the
+    irregularity ends at s = stretch (faded out over the speed * FADE_OUT metres before it), None:
+    irregular all along; scale [-] multiplies the irregularity."""
     if irregularity is not None and not irregularity.periodic:
         start, end = max(start, float(irregularity.x[0])), min(end, float(irregularity.x[-1]))
     s = start + STEP * np.arange(int(math.floor((end - start) / STEP)) + 1)
@@ -112,8 +119,12 @@ def laid(design, irregularity, speed: float, start: float, end: float, s_origin:
         slope = irregularity.rate(s, 1.0, ("alignment",))["alignment"]
         L = speed * FADE_IN
         u = np.clip(s / L, 0.0, 1.0)
-        w = 0.5 - 0.5 * np.cos(np.pi * u)
-        dw = np.where((s > 0) & (s < L), 0.5 * np.pi / L * np.sin(np.pi * u), 0.0)
+        w = scale * (0.5 - 0.5 * np.cos(np.pi * u))
+        dw = scale * np.where((s > 0) & (s < L), 0.5 * np.pi / L * np.sin(np.pi * u), 0.0)
+        if stretch is not None:
+            E = speed * FADE_OUT
+            e = np.clip((stretch - s) / E, 0.0, 1.0)
+            w, dw = w * e, dw * e - w * np.where((s < stretch) & (s > stretch - E), 1.0 / E, 0.0)
         offset = values["alignment"] * w
         rows[0] -= offset * np.sin(heading)
         rows[1] += offset * np.cos(heading)

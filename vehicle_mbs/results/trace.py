@@ -173,6 +173,8 @@ class TraceWriter:
     compression: ``"gzip"`` (netCDF4-compatible, default), ``"lzf"`` (h5py only) or None.
     dtype: floating type of the data variables (float64 by default).
     speed: running speed [m/s]; if given, the ``distance`` coordinate V t [m] is written.
+    late: names of declared signals that `append` does not take: they are computed from the whole
+        run and written by `write_late` before close (e.g. sliding means over the record).
     """
 
     def __init__(
@@ -188,6 +190,7 @@ class TraceWriter:
         compression_level: int = 4,
         dtype=np.float64,
         speed: float | None = None,
+        late: Sequence[str] = (),
     ):
         self.path = Path(path)
         self.speed = None if speed is None else float(speed)
@@ -207,6 +210,9 @@ class TraceWriter:
         self._internal_units = [unit_of_label(s) for s in self.internal_labels]
         self._extra_dims = self._parse_dims(dims or {})
         self._signals = self._parse_signals(signals or {})
+        self._late = set(late)
+        if self._late - set(self._signals):
+            raise ValueError(f"late signals {sorted(self._late - set(self._signals))} are not declared")
         self._attrs = dict(attrs or {})
         self._file = None
         self._tmp: Path | None = None
@@ -337,6 +343,8 @@ class TraceWriter:
                 )
             for name, (sdims, shape, units, long_name, extra) in self._signals.items():
                 self._data_variable(name, sdims, shape, units, long_name, {k: _attr_value(v) for k, v in extra.items()})
+            for name in self._late:
+                del self._bufs[name]
 
             attrs = {
                 "Conventions": CONVENTIONS,
@@ -420,7 +428,7 @@ class TraceWriter:
             signal_blocks = {**signal_blocks, "distance": self.speed * t}
         if self.internal_labels and "u" not in signal_blocks:
             signal_blocks = {**signal_blocks, "u": np.full((n, len(self.internal_labels)), np.nan)}
-        expected = set(self._signals) | ({"u"} if self.internal_labels else set()) | ({"distance"} if self.speed is not None else set())
+        expected = set(self._signals) - self._late | ({"u"} if self.internal_labels else set()) | ({"distance"} if self.speed is not None else set())
         given = set(signal_blocks)
         if given != expected:
             missing, unknown = sorted(expected - given), sorted(given - expected)
@@ -486,6 +494,22 @@ class TraceWriter:
         self._rows = r1
         self._file.attrs["n_rows"] = np.int64(r1)
         self._file.attrs["t_end"] = float(arrays["time"][-1])
+        self._file.flush()
+
+    def write_late(self, attrs: Mapping[str, Any] | None = None, **signals) -> None:
+        """Write the `late` signals, each over all rows appended (n_rows, *shape), and further root
+        attributes `attrs`, after the last append."""
+        self._flush_buffer()
+        for name, values in signals.items():
+            if name not in self._late:
+                raise ValueError(f"write_late: {name!r} is not a late signal")
+            a = np.asarray(values, dtype=self.dtype)
+            if a.shape != (self._rows,) + self._signals[name][1]:
+                raise ValueError(f"write_late: {name} has shape {a.shape}, expected {(self._rows,) + self._signals[name][1]}")
+            self._check_space(a.nbytes)
+            self._vars[name][:] = a
+        for key, value in (attrs or {}).items():
+            self._file.attrs[str(key)] = _attr_value(value)
         self._file.flush()
 
     def flush(self) -> None:
