@@ -22,12 +22,9 @@ go through the sweep runner (vehicle_mbs.sweep, local pool).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import sys
 import time
 from pathlib import Path
-
-import vehicle_mbs.linear.response as response
 
 from vehicle_mbs.analysis.ride import acceleration_psd, scenario_ride, sperling_time_domain
 from vehicle_mbs.io import save_figure
@@ -53,24 +50,12 @@ CASES = {
 }
 
 
-@contextlib.contextmanager
-def fixed_rail():
-    """The eigen model's track forcing without the alignment rate in the lateral creepage: the
-    creepage of a wheel on a rail fixed in space, eta = ydot/V - psi (the rail's heading y_t' turns
-    the rail frame and cancels ydot_t/V), which the 3-D model's contact computes; the eigen model
-    (docs/model.md) replaces y_w by y_w - y_t in both creepages, eta = (ydot - ydot_t)/V - psi.
-    Only for the diagnosis of section 2 of the report."""
-    original = response.track_forcing
-
-    def without_rate(lm, speed, conicity=None):
-        per_alignment, per_rate = original(lm, speed, conicity)
-        return per_alignment, 0.0 * per_rate
-
-    response.track_forcing = without_rate
-    try:
-        yield
-    finally:
-        response.track_forcing = original
+#: The frequency-domain W of the eigen model before the correction of its track forcing (the alignment
+#: rate in the lateral creepage, docs/model.md "Track input: the creepages"), from this report at
+#: commit 7232f9d (front, rear): the time-domain runs of the 3-D model differed from them by +4 .. +10 %
+BEFORE = {"default vehicle (config. 3), 300 km/h, conicity 0.3": (2.230, 2.067),
+          "config. 2 (k 12 kN/mm, b 0), 350 km/h, conicity 0.3": (1.877, 1.721),
+          "config. 3, 350 km/h, conicity 0.05": (1.618, 1.593)}
 
 
 def main(argv=None) -> int:
@@ -79,7 +64,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=2, help="track realisations per case (default: %(default)s)")
     args = ap.parse_args(argv)
     start = time.perf_counter()
-    scenarios, freq, fixed, tasks = {}, {}, {}, []
+    scenarios, freq, tasks = {}, {}, []
     for label, sets in CASES.items():
         sc = load_scenario(SCENARIO, sets)
         margin = float(least_stable(LinearModel.from_scenario(sc), sc.run.speed))
@@ -87,14 +72,12 @@ def main(argv=None) -> int:
             raise SystemExit(f"{label}: linearly unstable (zeta {margin:+.4f}); no steady-state ride index")
         scenarios[label] = (sc, margin)
         freq[label] = scenario_ride(sc)
-        with fixed_rail():
-            fixed[label] = scenario_ride(sc)
         for seed in range(1, args.seeds + 1):
             tasks.append((label, seed, sc, [*sets, f"track.seed={seed}"]))
     t_sim = time.perf_counter()
     runs = run_tasks(simulate_task, [(SCENARIO, [*RUN, *sets], args.duration) for *_, sets in tasks], progress=False)
     t_sim = time.perf_counter() - t_sim
-    rows, rows_fixed, ok_all, ok_fixed, psd = [], [], True, True, {}
+    rows, ok_all, psd = [], True, {}
     for (label, seed, sc, _), trace in zip(tasks, runs):
         fs = sc.run.sample_rate
         keep = trace["time"] >= SKIP
@@ -104,17 +87,16 @@ def main(argv=None) -> int:
             a = trace[f"carbody_acc_{side}"][keep]
             W[side] = sperling_time_domain(a, fs, band=r.band)
             psd.setdefault((label, side), []).append(acceleration_psd(a, fs))
-        complete = trace["status"] == "complete"
-        for ref, out in ((r, rows), (fixed[label], rows_fixed)):
-            err = {side: W[side] / float(getattr(ref, f"W_{side}")) - 1 for side in W}
-            ok = complete and all(abs(e) < TOLERANCE for e in err.values())
-            if out is rows:
-                ok_all &= ok
-            else:
-                ok_fixed &= ok
-            out.append(f"| {label} | {seed} | {scenarios[label][1]:+.4f} | {ref.band[0]:.2f}-{ref.band[1]:.1f} | "
-                       f"{float(ref.W_front):.3f} | {W['front']:.3f} | {100 * err['front']:+.2f} | "
-                       f"{float(ref.W_rear):.3f} | {W['rear']:.3f} | {100 * err['rear']:+.2f} | {'yes' if ok else '**no**'} |")
+        err = {side: W[side] / float(getattr(r, f"W_{side}")) - 1 for side in W}
+        ok = trace["status"] == "complete" and all(abs(e) < TOLERANCE for e in err.values())
+        ok_all &= ok
+        rows.append(f"| {label} | {seed} | {scenarios[label][1]:+.4f} | {r.band[0]:.2f}-{r.band[1]:.1f} | "
+                    f"{float(r.W_front):.3f} | {W['front']:.3f} | {100 * err['front']:+.2f} | "
+                    f"{float(r.W_rear):.3f} | {W['rear']:.3f} | {100 * err['rear']:+.2f} | {'yes' if ok else '**no**'} |")
+    before = ["| case | W_front before | W_front now | change [%] | W_rear before | W_rear now | change [%] |", "|---|---|---|---|---|---|---|"]
+    for label, (f0, r0) in BEFORE.items():
+        f1, r1 = float(freq[label].W_front), float(freq[label].W_rear)
+        before.append(f"| {label} | {f0:.3f} | {f1:.3f} | {100 * (f1 / f0 - 1):+.1f} | {r0:.3f} | {r1:.3f} | {100 * (r1 / r0 - 1):+.1f} |")
     OUTPUTS.mkdir(exist_ok=True)
     plot = save_figure(plot_psd_check(freq, psd), OUTPUTS / "ride_time_vs_frequency.png")
     lines = header("Validation: frequency-domain ride index against time-domain runs (issue 7, item 2)",
@@ -135,24 +117,21 @@ def main(argv=None) -> int:
         "record (a realisation has deterministic line amplitudes and random phases, so the scatter comes from the window "
         "and the finite length) and the time integration stay below it (the lateral model's 300 s runs of the same cases "
         "agreed within 1.2 %); the frequency grid contributes < 0.1 % (tests/unit/test_response.py).\n",
-        "## 1. The eigen model as it is\n",
         f"Result: **{'all runs agree within 5 %' if ok_all else 'NOT all runs agree within 5 %'}**. Plot: `{Path(plot).relative_to(REPO)}` "
         "(Welch PSDs of every run against the pseudo-excitation PSD).\n",
         *table, *rows, "",
-        "## 2. Diagnosis: the track forcing of the lateral creepage\n",
-        "The eigen model replaces y_w by y_w - y_t in both creepages (docs/model.md), so its lateral creepage is "
-        "eta = (ydot - ydot_t)/V - psi. The 3-D model's contact computes the creepage of a wheel on a rail fixed in space, "
-        "in the rail's frame turned by its heading y_t': to first order eta = ydot/V - psi, without the alignment (a wheelset "
-        "that follows the alignment exactly, y = y_t and psi = y_t', rolls without creep there, while the eigen model gives "
-        "it eta = -y_t'). The conicity term lambda (y - y_t)/r_0 is the same in both. The frequency-domain W below are those "
-        "of the eigen model with the alignment-rate term of its lateral creepage removed (the `fixed_rail` context of this "
-        "script; not an option of the model):\n",
-        f"Result: **{'all runs agree within 5 %' if ok_fixed else 'NOT all runs agree within 5 %'}**.\n",
-        *table, *rows_fixed, "",
+        "## The track forcing of the lateral creepage\n",
+        "Both models take the alignment y_t through the rolling-radius difference lambda (y - y_t)/r_0 only. The lateral "
+        "creepage is the wheel's material velocity at the contact relative to the motionless rail, over V: with absolute "
+        "wheelset coordinates eta = ydot/V - psi, the rail's heading y_t' entering at second order (docs/model.md, \"Track "
+        "input: the creepages\"). The 3-D contact computes exactly that; the eigen model carried (ydot - ydot_t)/V - psi "
+        "before (y_w replaced by y_w - y_t in both creepages), and its W were then 4-10 % below the 3-D model's runs (this "
+        "report at 7232f9d against the lateral Exudyn model, which carried the same term, agreed within 1.2 %). The "
+        "frequency-domain W before and after that correction:\n",
+        *before, "",
     ]
     write_report(__file__, "\n".join(lines) + "\n")
-    print("ok" if ok_all else "FAILED: not all runs agree within 5 % with the eigen model as it is"
-          + ("" if ok_all else f" (with the fixed-rail forcing: {'all agree' if ok_fixed else 'not all agree'})"))
+    print("ok" if ok_all else "FAILED: not all runs agree within 5 %")
     return 0 if ok_all else 1
 
 

@@ -12,21 +12,16 @@ adds to the linear equations (large-rotation kinematics: second order in the amp
 here) and by the track input: the 3-D model reads the irregularity sampled every 5 cm along the track
 (multibody.simulate.TRACK_STEP), the discrete path the feed sampled in time (track_alignment: 1.8e-4).
 
-The two differ in one modelling term: the eigen model's lateral creepage carries the alignment rate,
-eta = (ydot - ydot_t)/V - psi (docs/model.md: y_w - y_t in both creepages); the 3-D contact computes
-the creepage on a rail fixed in space, eta = ydot/V - psi (the rail's heading cancels ydot_t/V).
-With the eigen model as it is, the signals differ by 1.2 (car body), 1.15 (frames) and 2.1 (wheelsets)
-times their maxima; with that term removed from the discrete path's input (`fixed_rail`), by 9.5e-4,
-1.2e-3 (car body front, rear), 5.5e-3 (frames) and 7.2e-4 (wheelsets) at 1 ms (measured): the
-generalized-alpha error, as the lateral model's run gave before (2.1e-3, 5.1e-3, 1.2e-3). The
-comparison is therefore made with `fixed_rail`; validation/ride_time_vs_frequency.md shows the
-difference in the ride indices.
+Both take the track input through the rolling-radius difference only: the lateral creepage is that
+of a wheel on a rail fixed in space, eta = ydot/V - psi, without the alignment rate (docs/model.md,
+"Track input: the creepages"; before that correction the eigen model carried (ydot - ydot_t)/V and the
+signals differed by 1.2-2.1 times their maxima). Measured at 1 ms: 9.5e-4, 1.2e-3 (car body front,
+rear), 5.5e-3 (frames) and 7.2e-4 (wheelsets) of each signal's maximum, the generalized-alpha error.
 """
 
 import numpy as np
 import pytest
 
-import vehicle_mbs.linear.discrete as discrete
 
 from vehicle_mbs.analysis.ride import sperling_time_domain
 from vehicle_mbs.analysis.stability_criteria import assess_bogie_stability
@@ -54,27 +49,13 @@ def exudyn(sc, duration=DURATION):
             **signals.compute(model, rec, slice(None), sc.vehicle.params.h_floor)}
 
 
-@pytest.fixture(scope="module")
-def fixed_rail():
-    """The discrete path's track input without the alignment rate in the lateral creepage (module docstring)."""
-    original = discrete.track_forcing
-
-    def without_rate(lm, speed, conicity=None):
-        per_alignment, per_rate = original(lm, speed, conicity)
-        return per_alignment, 0.0 * per_rate
-
-    discrete.track_forcing = without_rate
-    yield
-    discrete.track_forcing = original
-
-
 def difference(fast, ref, name):
     """max |fast - ref| / max |ref| [-]."""
     return np.abs(fast[name] - ref[name]).max() / np.abs(ref[name]).max()
 
 
 @pytest.fixture(scope="module")
-def runs(fixed_rail):
+def runs():
     return {h: (simulate_linear(scenario(h), duration=DURATION), exudyn(scenario(h))) for h in ("1 ms", "2 ms")}
 
 
@@ -121,7 +102,7 @@ def test_ride_check_agrees(runs):
         assert a_fast.max_rms == pytest.approx(a_ref.max_rms, rel=1e-2)
 
 
-def test_stops_at_the_flange_clearance_like_exudyn(fixed_rail):
+def test_stops_at_the_flange_clearance_like_exudyn():
     # above the linear critical speed (the default 350 km/h) both runs stop as diverged at the same
     # sample (measured: t = 2.875 s, 8.2 mm, the same message), the sample beyond the clearance kept
     sc = load_scenario("scenarios/paper_350kmh.toml")

@@ -122,8 +122,8 @@ def test_stretches_side_by_side_equal_the_plain_loop():
 
 
 def test_input_matrix_agrees_with_the_frequency_response(model):
-    # (j w I - A)^-1 B [e^{-j w tau}; j w e^{-j w tau}] is the receptance of response.py (delays
-    # tau_j, alignment and its rate): the same track input in both paths
+    # (j w I - A)^-1 B e^{-j w tau} is the receptance of response.py (delays tau_j): the same track
+    # input in both paths
     lm, n = model.lm, model.lm.layout.n
     f = np.array([0.7, 2.3, 8.0])
     ref = receptance(lm, SPEED, f)
@@ -131,7 +131,7 @@ def test_input_matrix_agrees_with_the_frequency_response(model):
     for fk, q_ref in zip(f, ref):
         jw = 2j * math.pi * fk
         delay = np.exp(-jw * tau)
-        x = np.linalg.solve(jw * np.eye(len(model.A)) - model.A, model.B @ np.concatenate([delay, jw * delay]))
+        x = np.linalg.solve(jw * np.eye(len(model.A)) - model.A, model.B @ delay)
         assert np.abs(x[:n] - q_ref).max() <= 1e-9 * np.abs(q_ref).max()
 
 

@@ -3,14 +3,10 @@ the track input held first-order (docs/model.md, "Fast linear path").
 
 Continuous model
 ----------------
-x = [q, qdot, u] (:meth:`LinearModel.state_matrix`), w = [y_t,1..y_t,nw, ydot_t,1..ydot_t,nw]: the
-alignment [m] and its rate [m/s] under each moving wheelset. The track enters the creepages
-(:func:`vehicle_mbs.linear.response.track_forcing`), so x' = A x + B w with B = [0; M^-1 [F_y, F_r]; 0].
-The rate is an input of its own, sampled from the track feed like the alignment: the Exudyn model
-takes the feed's exact rate (Hermite derivative of the profile and of the fade-in), linearly
-interpolated between the samples at its step (`TrackFeed.wheel`). The derivative of the held
-alignment instead would be piecewise constant, first-order wrong inside each step in a term as large
-as the creep damping 2 f_eta / V.
+x = [q, qdot, u] (:meth:`LinearModel.state_matrix`), w = [y_t,1..y_t,nw]: the alignment [m] under
+each moving wheelset. The track enters the creepages through the rolling-radius difference
+(:func:`vehicle_mbs.linear.response.track_forcing`; no alignment rate, docs/model.md), so
+x' = A x + B w with B = [0; M^-1 F_y; 0].
 
 Exact discretisation (first-order hold)
 ---------------------------------------
@@ -20,7 +16,7 @@ With w linear between the samples w_k at t_k = k h, the solution at the samples 
 
 exactly, with Phi, Gamma0, Gamma1 the blocks of expm(h [[A, B, 0], [0, 0, I/h], [0, 0, 0]]) (first
 row). No integration error: the only approximation is the input's linear interpolation between its
-samples, the same the Exudyn model's contact law makes at the same step.
+samples (the 3-D model reads the track sampled every 5 cm along its distance).
 
 Outputs y_k = C x_k + D w_k: the signals of a run's trace (vehicle_mbs.multibody.signals) that the
 linear model has (car body floor accelerations front/rear, frame accelerations, wheelset lateral
@@ -67,13 +63,12 @@ SUB_BLOCKS = 64
 
 
 def input_matrix(lm: LinearModel, speed: float) -> np.ndarray:
-    """B (n_states, 2 n_wheelsets): x' = A x + B w for w = [alignments [m], rates [m/s]] under the
-    moving wheelsets (order of :func:`vehicle_mbs.linear.response.wheelset_delays`), at speed [m/s]."""
+    """B (n_states, n_wheelsets): x' = A x + B w for w = the alignments [m] under the moving
+    wheelsets (order of :func:`vehicle_mbs.linear.response.wheelset_delays`), at speed [m/s]."""
     n = lm.layout.n
-    per_alignment, per_rate = track_forcing(lm, speed)
-    M = lm.matrices(speed)[0]
-    B = np.zeros((lm.layout.n_states, 2 * per_alignment.shape[-1]))
-    B[n : 2 * n] = np.linalg.solve(M, np.hstack([per_alignment, per_rate]))
+    per_alignment = track_forcing(lm, speed)
+    B = np.zeros((lm.layout.n_states, per_alignment.shape[-1]))
+    B[n : 2 * n] = np.linalg.solve(lm.matrices(speed)[0], per_alignment)
     return B
 
 
@@ -145,8 +140,8 @@ class DiscreteLinear:
             out["frame_acc"] = (acc_x[frames], acc_w[frames])
         C = np.zeros((nw, lm.layout.n_states))
         C[np.arange(nw), [ix[f"wheelset{j}.y"] for j in self.wheelsets]] = 1.0
-        out["wheelset_y_rel"] = (C, -np.eye(nw, 2 * nw))
-        out["track_alignment"] = (np.zeros((1, lm.layout.n_states)), np.eye(1, 2 * nw))
+        out["wheelset_y_rel"] = (C, -np.eye(nw))
+        out["track_alignment"] = (np.zeros((1, lm.layout.n_states)), np.eye(1, nw))
         return out
 
     def lifted(self, stride: int) -> tuple[np.ndarray, list[np.ndarray]]:
@@ -162,8 +157,8 @@ class DiscreteLinear:
 
     def run(self, feed, n_steps: int, stride: int, x0=None, states: bool = False, limit: float = math.inf) -> dict:
         """Samples every `stride` steps of n_steps steps (t = 0, stride h, ... < n_steps h): time [s]
-        and the signals (SI), with the input w from `feed.inputs(t)` (alignment [m], rate [m/s] per
-        wheelset, TrackFeed conventions); x0: initial state (default zero); states: also q [m, rad]
+        and the signals (SI), with the input w from `feed.inputs(t)` (its alignment [m] per wheelset,
+        TrackFeed conventions); x0: initial state (default zero); states: also q [m, rad]
         (samples, n). The recursion runs from sample to sample (:meth:`lifted`).
 
         The run stops at the first sample with a wheelset more than `limit` [m] from the track (kept,
@@ -187,8 +182,7 @@ class DiscreteLinear:
             last = m0 + count == n_samples  # the state after the last sample is not needed
             k = np.arange(m0 * stride, (m0 + count - last) * stride + 1)
             t = k * self.step
-            alignment, rate = feed.inputs(t)
-            w = np.concatenate([alignment[cols], rate[cols]]).T.copy()  # (len(k), n_inputs)
+            w = feed.inputs(t)[0][cols].T.copy()  # the alignments (len(k), n_inputs)
             intervals = count - last
             forcing = np.zeros((count, ns))
             # one product for w_{k+j}, j < stride, of all intervals (rows of `stride` samples), one for j = stride

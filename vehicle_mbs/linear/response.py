@@ -3,12 +3,13 @@ PSDs by the pseudo-excitation method (paper section 3.3).
 
 Track input
 -----------
-The alignment y_t enters the creepages (docs/model.md): F_y = -2 f_eta ((ydot - ydot_t)/V - psi),
-M_z = -2 f_xi l_0 (l_0 psidot/V + lambda (y - y_t)/r_0). Wheelset j runs tau_j = (x_1 - x_j)/V behind
-wheelset 1 and sees the same alignment later: y_t,j(t) = y_t(t - tau_j). With y_t(t) = Y e^{j w t}
-the generalised force is the y_j column of the creep terms,
+The alignment y_t enters the rolling-radius difference only (docs/model.md, "Track input: the
+creepages"): F_y = -2 f_eta (ydot/V - psi) (the rails are fixed in space: the lateral creepage holds
+no alignment rate), M_z = -2 f_xi l_0 (l_0 psidot/V + lambda (y - y_t)/r_0). Wheelset j runs
+tau_j = (x_1 - x_j)/V behind wheelset 1 and sees the same alignment later: y_t,j(t) = y_t(t - tau_j).
+With y_t(t) = Y e^{j w t} the generalised force is the y_j column of the conicity term,
 
-    F(w) = sum_j e^{-j w tau_j} (j w (s/V) Cv[:, y_j] + s lambda Kl[:, y_j]) Y
+    F(w) = sum_j e^{-j w tau_j} s lambda Kl[:, y_j] Y
 
 (s: creep scale), and the DOFs solve Z(w) q = F(w) with the dynamic stiffness
 
@@ -93,17 +94,14 @@ def wheelset_delays(lm: LinearModel, speed) -> tuple[list[str], np.ndarray]:
     return [f"wheelset{j}.y" for j in js], behind / np.asarray(speed, dtype=float)[..., None]
 
 
-def track_forcing(lm: LinearModel, speed, conicity=None) -> tuple[np.ndarray, np.ndarray]:
-    """Generalised force on the DOFs per unit alignment [N/m] and per unit alignment rate [N*s/m]
-    under each moving wheelset (columns in the order of :func:`wheelset_delays`): the y_t terms of the
-    creepages (module docstring). Shapes broadcast(speed [m/s], conicity [-]).shape + (n, n_wheelsets)."""
+def track_forcing(lm: LinearModel, speed, conicity=None) -> np.ndarray:
+    """Generalised force on the DOFs per unit alignment [N/m] under each moving wheelset (columns in
+    the order of :func:`wheelset_delays`): the y_t term of the creepages (module docstring; no term in
+    the alignment rate). Shape broadcast(speed [m/s], conicity [-]).shape + (n, n_wheelsets)."""
     lam = lm.conicity if conicity is None else conicity
-    lam, v = np.broadcast_arrays(np.asarray(lam, dtype=float), np.asarray(speed, dtype=float))
+    lam, _ = np.broadcast_arrays(np.asarray(lam, dtype=float), np.asarray(speed, dtype=float))
     cols = [lm.layout.index[label] for label in wheelset_delays(lm, 1.0)[0]]
-    s = lm.creep_scale
-    per_alignment = s * lam[..., None, None] * lm.parts["Kl"][:, cols]
-    per_rate = (s / v)[..., None, None] * lm.parts["Cv"][:, cols]
-    return per_alignment, per_rate
+    return lm.creep_scale * lam[..., None, None] * lm.parts["Kl"][:, cols]
 
 
 def receptance(lm: LinearModel, speed, f, k=None, c=None, b=None, conicity=None, separate: bool = False) -> np.ndarray:
@@ -124,7 +122,7 @@ def receptance(lm: LinearModel, speed, f, k=None, c=None, b=None, conicity=None,
     shape, n = k.shape, lm.layout.n
     M, C, K = (a.reshape(-1, n, n) for a in lm.matrices(v, k=k, c=c, b=b, conicity=lam))
     labels, tau = wheelset_delays(lm, v.reshape(-1))
-    Fk, Fc = track_forcing(lm, v.reshape(-1), lam.reshape(-1))  # (B, n, nw): times y_t and j w y_t
+    Fk = track_forcing(lm, v.reshape(-1), lam.reshape(-1))  # (B, n, nw): times y_t
     w = 2.0 * math.pi * f
     jw = 1j * w
     maxwell = np.einsum("un,fu,um->fnm", lm.G, (lm.Km * jw[:, None] / (jw[:, None] + lm.rate)), lm.G)  # (nf, n, n)
@@ -141,7 +139,7 @@ def receptance(lm: LinearModel, speed, f, k=None, c=None, b=None, conicity=None,
         m = sl.stop - sl.start
         k_at, m_at, c_at = (A[sl][:, None, rows, cols_p] for A in (K, M, C))
         Z[:m, :, rows, cols_p] = k_at - w[:, None] ** 2 * m_at + jw[:, None] * c_at + maxwell[:, rows, cols_p]
-        F = jw[:, None, None] * Fc[sl, None] + Fk[sl, None]  # (m, nf, n, nw)
+        F = np.broadcast_to(Fk[sl, None], (m, len(f), n, nw))  # (m, nf, n, nw)
         if not separate:
             F = np.einsum("bfnj,bfj->bfn", F, np.exp(-1j * w[None, :, None] * tau[sl, None, :]))[..., None]
         q = np.linalg.solve(Z[:m], F)

@@ -215,7 +215,8 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = (out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"],
                                                     out["eta"], out["y_rel"])
             if np.abs(YRb[r]).max() > clearance:
-                state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {start:.3f} s")
+                state["stop"] = ("diverged", f"wheelset beyond the flange clearance ({clearance * 1e3:.1f} mm) at t = {start:.3f} s: "
+                                             f"lateral {np.abs(YRb[r]).max() * 1e3:.1f} mm relative to the track")
         if progress is not None and k % 500 == 0:
             progress(min(k, n_steps), n_steps)
         return state["stop"] is None
