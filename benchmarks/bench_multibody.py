@@ -3,7 +3,7 @@ creep (conicity contact, full physics: gravity, elastic contact, gyroscopic mome
 TB/T 3352 track, and the time to build, find the equilibrium, linearise and solve the eigenvalues;
 a 2 km run with a curve at 200 km/h (issue 15), against the same run on straight track.
 
-The step is 4 ms. Its accuracy (validation/multibody_time_domain.md, docs/performance.md): the
+The step is 4 ms. Its accuracy (validation/time_domain.md, docs/performance.md): the
 kicked-run hunting eigenvalue within 2.1e-3 of the linearisation (5.2e-4 at 2 ms, 8.2e-3 at 8 ms);
 in the forced response of this run, the rms of the wheelset, frame and car body lateral motions
 within 1e-3 of a 0.5 ms reference, the frame lateral acceleration 1.2 % low, but the wheel loads

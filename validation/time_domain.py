@@ -6,11 +6,13 @@ linearisation equals the eigen model's, `crosscheck --physics paper`) is checked
 model; with full physics (gravity and levelled preloads, elastic contact, gyroscopic moment) against
 its own linearisation.
 
-1. Step convergence (paper physics): kicked runs at 300 km/h (below the critical speed), both
-   integrators, steps 4 ... 0.5 ms: error of the hunting eigenvalue fitted from the response (matrix
-   pencil) against the eigen model, and the Sperling index of a 10 s run over the default irregular
-   track against the finest step; real-time factor of each. With full physics, kicked runs at
-   450 km/h against the 3-D linearisation at the same steps.
+1. Step convergence (paper physics): kicked runs at 300 km/h (below the critical speed),
+   generalized-alpha (the 3-D vehicle refuses the trapezoidal rule, docs/model.md), steps 4 ... 0.5 ms:
+   error of the hunting eigenvalue fitted from the response (matrix pencil) against the eigen model,
+   and the Sperling index of a 10 s run over the default irregular track against the finest step;
+   real-time factor of each. With full physics, kicked runs at 450 km/h against the 3-D linearisation
+   at steps 8 ... 0.5 ms, and the forced response of the benchmark run (350 km/h, TB/T 3352, 10 s) at
+   8 ... 1 ms against a 0.5 ms run.
 2. Decay fits: the hunting eigenvalue of kicked runs at the default step against the eigen model at
    six operating points (paper physics), and against the 3-D linearisation near the full-physics
    critical speed (goal 2 %).
@@ -34,13 +36,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from vehicle_mbs.analysis.growth import KICK, critical_speed_time_domain, growth_rate
+from vehicle_mbs.analysis.growth import KICK, critical_speed_time_domain, growth_rate, kicked_model
 from vehicle_mbs.io import save_figure
 from vehicle_mbs.linear.assembly import LinearModel
 from vehicle_mbs.linear.modes import compute_modes
 from vehicle_mbs.linear.stability import critical_speed
 from vehicle_mbs.multibody.crosscheck import critical_speed_3d, hunting_3d
 from vehicle_mbs.multibody.physics import FULL, PAPER
+from vehicle_mbs.multibody.simulate import set_scenario_track, simulate
 from vehicle_mbs.runner import run_to_file
 from vehicle_mbs.scenario import load_scenario
 
@@ -49,7 +52,11 @@ from _common import OUTPUTS, SCENARIO, header, run, write_report  # noqa: E402
 
 PATHS = ("vehicle_mbs/multibody", "vehicle_mbs/analysis/growth.py", "vehicle_mbs/vehicle", "vehicle_mbs/parameters", "scenarios")
 STEPS_MS = (4.0, 2.0, 1.0, 0.5)
-INTEGRATORS = ("generalized-alpha", "trapezoidal")
+INTEGRATORS = ("generalized-alpha",)  # the 3-D vehicle refuses TrapezoidalIndex2 (its trolleys stand still there)
+FULL_STEPS_MS = (8.0, 4.0, 2.0, 1.0, 0.5)
+FORCED_STEPS = (8e-3, 4e-3, 2e-3, 1e-3)
+FORCED_DURATION = 10.0  # [s]; rms over t >= FORCED_SKIP [s] (after the 1 s fade-in of the irregularity)
+FORCED_SKIP = 2.0
 RIDE_SECONDS = 10.0
 CONFIGS = {  # paper section 4.3, c = 1000 kN*s/m
     "1: k 5 kN/mm, b 0": ["yaw_damper.k_series=5 kN/mm", "yaw_damper.b=0 kg"],
@@ -112,13 +119,38 @@ def full_physics_fits(sc):
 
 
 def full_step_convergence(sc):
-    """Kicked runs at 450 km/h with full physics at every step of STEPS_MS: (linear s, [(step, fitted s, error)])."""
+    """Kicked runs at 450 km/h with full physics at every step of FULL_STEPS_MS: (linear s, [(step, fitted s, error)])."""
     s_lin, _ = hunting_3d(sc, FULL, 450 / 3.6)
     rows = []
-    for h in STEPS_MS:
+    for h in FULL_STEPS_MS:
         s_fit = growth_rate(sc, 450 / 3.6, FULL, step=h * 1e-3).fit.nearest(s_lin)
         rows.append((h, s_fit, abs(s_fit - s_lin) / abs(s_lin)))
     return s_lin, rows
+
+
+def forced_signals(rec):
+    """Signals of a forced run whose rms the step study compares (name -> samples after FORCED_SKIP)."""
+    use = rec.time >= FORCED_SKIP
+    acc = lambda label: rec.qdd[use, rec.labels.index(label)]  # noqa: E731
+    return {"wheelset 1 lateral [m]": rec.series("wheelset1.y")[use], "wheelset 1 yaw [rad]": rec.series("wheelset1.psi")[use],
+            "frame 1 lateral [m]": rec.series("frame1.y")[use], "car body lateral [m]": rec.series("carbody.y")[use],
+            "frame 1 lateral acceleration [m/s^2]": acc("frame1.y"), "car body lateral acceleration [m/s^2]": acc("carbody.y"),
+            "wheel load w1L [N]": rec.wheel_load[use, 0, 0], "lateral wheel force w1L [N]": rec.wheel_lateral_force[use, 0, 0]}
+
+
+def forced_study():
+    """{step: (rms by signal, wall time [s])} of the full-physics benchmark run at FORCED_STEPS and the 0.5 ms
+    reference (Newton tolerance 1e-8)."""
+    sc = load_scenario(SCENARIO, ["track.irregularity=tbt3352", f"run.duration={FORCED_DURATION}"])
+    out = {}
+    for h in (5e-4,) + FORCED_STEPS:
+        model = kicked_model(sc, FULL, sc.run.speed)
+        set_scenario_track(model, sc, FORCED_DURATION)
+        rec = simulate(model, FORCED_DURATION, h, sample_rate=1.0 / h, relative_tolerance=1e-8 if h == 5e-4 else 1e-6)
+        if rec.status != "complete":
+            raise RuntimeError(f"forced run at step {h}: {rec.status} ({rec.message})")
+        out[h] = ({k: float(np.std(v)) for k, v in forced_signals(rec).items()}, rec.wall_time)
+    return out
 
 
 def critical_speeds():
@@ -171,6 +203,7 @@ def main() -> int:
     fits = decay_fits()
     full_fits = full_physics_fits(sc)
     s450, full_steps = full_step_convergence(sc)
+    forced = forced_study()
     crit = critical_speeds()
     full_crit = full_critical_speed(sc)
     seconds = time.perf_counter() - start
@@ -197,7 +230,9 @@ def main() -> int:
             L.append(f"| {integrator} | {r['h_ms']:g} | {r['err']:.2e} | {r['err_sigma']:.2e} | {r['err_f']:.2e} | {order} | "
                      f"{r['W_front']:.4f} | {r['W_err']:.1e} | {r['rtf']:.1f} |")
     default = next(r for r in steps if r["integrator"] == "generalized-alpha" and r["h_ms"] == 1.0)
-    L += ["", f"**Default: generalized-alpha (spectral radius 0.9), step 1 ms.** At 1 ms the hunting eigenvalue is reproduced to "
+    L += ["", "The trapezoidal rule (TrapezoidalIndex2) is not offered on the 3-D vehicle: Exudyn 1.13.6 has no velocity offset "
+          "for the trolleys' generic joints at velocity level, so the trolleys stand still there (docs/model.md).\n",
+          f"**Default: generalized-alpha (spectral radius 0.9), step 1 ms.** At 1 ms the hunting eigenvalue is reproduced to "
           f"{default['err']:.1e} relative and W to {default['W_err']:.1e} of the {STEPS_MS[-1]:g} ms value, at {default['rtf']:.1f} "
           "times real time on this machine (shared with other jobs: the real-time factors are for comparison within the table; "
           "`make bench` measures speed).\n",
@@ -206,7 +241,20 @@ def main() -> int:
     for i, (h, f, err) in enumerate(full_steps):
         order = f"{np.log2(full_steps[i - 1][2] / err):.2f}" if i else "-"
         L.append(f"| {h:g} | {_s(f)} | {err:.2e} | {order} |")
-    L += ["", "## 2. Decay rate and frequency of kicked runs against the hunting eigenvalue (goal 2 %)\n",
+    L += ["", "Second order down to the smallest step: the linearisation includes the stiffness of the loaded joints, "
+          "-d(C_q^T lambda)/dq (`multibody.linearize.constraint_stiffness`: the generic joints that hold each 750 kg motor on "
+          "its frame, whose reaction turns with the frame). Without it the kicked runs decayed faster than the linearisation "
+          "by a constant 0.0067 1/s at every speed and step, an offset that was the linearisation's, not the integrator's.\n",
+          f"Forced response, full physics: the benchmark run (350 km/h, TB/T 3352 track, {FORCED_DURATION:g} s, generalized-alpha "
+          f"with spectral radius 0.9 as `vehicle-mbs run`), rms after {FORCED_SKIP:g} s; relative difference from the 0.5 ms run "
+          "(Newton tolerance 1e-8; the others 1e-6):\n",
+          "| signal | rms at 0.5 ms | " + " | ".join(f"{h * 1e3:g} ms" for h in FORCED_STEPS) + " |",
+          "|---|---|" + "---|" * len(FORCED_STEPS)]
+    ref = forced[5e-4][0]
+    for name, value in ref.items():
+        L.append(f"| {name} | {value:.4g} | " + " | ".join(f"{forced[h][0][name] / value - 1:+.1e}" for h in FORCED_STEPS) + " |")
+    L += ["| wall time of the run [s] | " + f"{forced[5e-4][1]:.1f} | " + " | ".join(f"{forced[h][1]:.1f}" for h in FORCED_STEPS) + " |",
+          "", "## 2. Decay rate and frequency of kicked runs against the hunting eigenvalue (goal 2 %)\n",
           "Paper physics against the eigen model, default step, 6 s runs:\n",
           "| configuration | speed | conicity | eigen s [1/s] | fitted s [1/s] | sigma error | frequency error | within 2 % | wall [s] |",
           "|---|---|---|---|---|---|---|---|---|"]

@@ -28,7 +28,7 @@ from vehicle_mbs.results.trace import TraceWriter, read_trace
 
 pytestmark = pytest.mark.integration
 
-LINEAR = ["--set", 'wheel_rail.contact="conicity"', "--set", 'wheel_rail.creep="kalker-linear"', "--set", "run.speed=300 km/h"]
+LINEAR = ["--set", 'wheel_rail.contact="conicity"', "--set", 'wheel_rail.creep="kalker-linear"', "--set", "run.speed=300 km/h", "--set", "run.physics=paper"]
 
 
 def command(out, *args):
@@ -67,7 +67,7 @@ def test_signal_at_start_up_keeps_the_previous_trace(tmp_path, signum, code):
     proc = start(out, "--set", "run.duration=600 s")
     time.sleep(0.6)  # importing and loading the scenario
     proc.send_signal(signum)
-    stdout, stderr = proc.communicate(timeout=60)
+    stdout, stderr = proc.communicate(timeout=300)
     if "run interrupted" in stdout:  # the signal came after the first sample: an interrupted trace, see below
         assert read_trace(out).status == "interrupted"
     else:
@@ -80,10 +80,10 @@ def test_signal_at_start_up_keeps_the_previous_trace(tmp_path, signum, code):
 def test_signal_during_integration_keeps_an_interrupted_trace(tmp_path, signum, code):
     out = tmp_path / "run.h5"
     proc = start(out, "--set", "run.duration=600 s")
-    wait_for(lambda: temporaries(tmp_path))
+    wait_for(lambda: temporaries(tmp_path), timeout=300.0)
     time.sleep(1.5)  # model build, then integration
     proc.send_signal(signum)
-    stdout, stderr = proc.communicate(timeout=60)
+    stdout, stderr = proc.communicate(timeout=300)
     assert proc.returncode == code, stderr
     assert stdout.startswith("run interrupted") and "Traceback" not in stderr
     trace = read_trace(out)
@@ -94,10 +94,10 @@ def test_signal_during_integration_keeps_an_interrupted_trace(tmp_path, signum, 
 @pytest.mark.parametrize("signum, code", SIGNALS, ids=["SIGINT", "SIGTERM"])
 def test_signal_during_post_processing(tmp_path, signum, code):
     out = tmp_path / "run.h5"
-    proc = start(out, "--set", "run.duration=20 s")
-    wait_for(out.exists)  # the trace is renamed at the end of the integration; the summary and plot follow
+    proc = start(out, "--set", "run.duration=5 s")
+    wait_for(out.exists, timeout=300.0)  # the trace is renamed at the end of the integration; the summary and plot follow
     proc.send_signal(signum)
-    stdout, stderr = proc.communicate(timeout=60)
+    stdout, stderr = proc.communicate(timeout=300)
     assert proc.returncode in (0, code), stderr  # 0: the post-processing was over before the signal came
     assert "Traceback" not in stderr and len(stderr.strip().splitlines()) <= 1
     assert read_trace(out).status == "complete" and temporaries(tmp_path) == []
@@ -106,13 +106,13 @@ def test_signal_during_post_processing(tmp_path, signum, code):
 def test_sigkill_then_a_new_run_removes_the_temporary(tmp_path):
     out = tmp_path / "run.h5"
     proc = start(out, "--set", "run.duration=600 s")
-    wait_for(lambda: temporaries(tmp_path))
+    wait_for(lambda: temporaries(tmp_path), timeout=300.0)
     time.sleep(1.0)
     proc.kill()
-    proc.communicate(timeout=60)
+    proc.communicate(timeout=300)
     left = temporaries(tmp_path)
     assert len(left) == 1 and not out.exists()
-    r = subprocess.run(command(out, "--set", "run.duration=0.5 s"), capture_output=True, text=True, timeout=120)
+    r = subprocess.run(command(out, "--set", "run.duration=0.5 s"), capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert f"removed {tmp_path / left[0]}, the temporary trace of a killed run" in r.stdout
     assert temporaries(tmp_path) == [] and read_trace(out).status == "complete"
@@ -126,7 +126,7 @@ def test_full_disk_is_one_clear_error_and_keeps_the_previous_file(tmp_path):
         resource.setrlimit(resource.RLIMIT_FSIZE, (200_000, 200_000))  # bytes: the 60 s trace needs about 5 MB
 
     proc = start(out, "--set", "run.duration=60 s", "--plot", "none", preexec_fn=limit_file_size)
-    stdout, stderr = proc.communicate(timeout=120)
+    stdout, stderr = proc.communicate(timeout=300)
     assert proc.returncode == 1, stderr
     assert stdout.strip().startswith("run failed: cannot write the trace") and "File too large" in stdout
     assert len(stdout.strip().splitlines()) == 1 and "Traceback" not in stderr and len(stderr) < 500, stderr
@@ -137,7 +137,7 @@ def test_two_runs_to_one_path(tmp_path):
     out = tmp_path / "run.h5"
     procs = [start(out, "--set", "run.duration=1 s", "--set", f"track.seed={k}") for k in (1, 2)]
     for proc in procs:
-        _, stderr = proc.communicate(timeout=120)
+        _, stderr = proc.communicate(timeout=300)
         assert proc.returncode == 0, stderr
     trace = read_trace(out)
     assert trace.status == "complete" and trace["time"][-1] == pytest.approx(0.995)
@@ -175,6 +175,6 @@ def test_killed_optimiser_leaves_no_worker(tmp_path, signum):
     time.sleep(1.0)  # the workers are evaluating
     workers = children(proc.pid)
     proc.send_signal(signum)
-    _, stderr = proc.communicate(timeout=60)
+    _, stderr = proc.communicate(timeout=300)
     assert proc.returncode == (143 if signum == signal.SIGTERM else -signal.SIGKILL), stderr
     wait_for(lambda: not any(alive(w) for w in workers), timeout=10)

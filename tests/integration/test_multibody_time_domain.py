@@ -217,3 +217,29 @@ def test_gauge_widening_leaves_no_net_longitudinal_creepage(widened):
     """A free-rolling wheelset adapts its spin to its rolling radii: the mean of the two wheels'
     longitudinal creepages stays zero (it is lambda dg / (2 r0) = 1.3e-3 with the spin held at V/r0)."""
     assert np.abs(widened.creepage_longitudinal[-1].mean(axis=1)).max() < 1e-5
+
+
+def test_streamed_trace_equals_the_run_in_memory(tmp_path, monkeypatch):
+    """`run_to_file` streams the 3-D run to the trace block by block (here 64 samples a block: 250 samples in 4 blocks)
+    and writes the acceptance quantities at the end: the trace and the summary equal the run kept in
+    memory (runner.multibody_run, one block)."""
+    import json
+
+    import xarray as xr
+
+    from vehicle_mbs.multibody import simulate as simulate_module
+    from vehicle_mbs.runner import multibody_run, run_to_file
+
+    sc = load_scenario("scenarios/paper_350kmh.toml", ["run.speed=200 km/h", "run.duration=1 s", "run.step=4 ms",
+                                                       "track.irregularity=tbt3352"])
+    memory = multibody_run(sc)
+    monkeypatch.setattr(simulate_module, "BLOCK_ROWS", 64)
+    summary = run_to_file(sc, tmp_path / "t.h5", progress=False)
+    ds = xr.load_dataset(tmp_path / "t.h5", engine="h5netcdf")
+    assert ds.sizes["time"] == len(memory.time) == 250 and ds.attrs["status"] == "complete"
+    np.testing.assert_array_equal(ds["q"].values, memory.record.q)
+    assert "wheel_y_over_q_2m" in memory.signals
+    for name, values in memory.signals.items():
+        np.testing.assert_array_equal(ds[name].values, values, err_msg=name)
+    same = {k: summary[k] for k in memory.summary}
+    assert json.dumps(same, sort_keys=True, default=str) == json.dumps(memory.summary, sort_keys=True, default=str)

@@ -19,7 +19,7 @@ from vehicle_mbs.results.trace import read_trace
 
 pytestmark = pytest.mark.integration
 
-LINEAR = ["--set", 'wheel_rail.contact="conicity"', "--set", 'wheel_rail.creep="kalker-linear"']
+LINEAR = ["--set", 'wheel_rail.contact="conicity"', "--set", 'wheel_rail.creep="kalker-linear"', "--set", "run.physics=paper"]
 
 
 def run_cli(tmp_path, capsys, *sets):

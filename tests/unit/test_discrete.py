@@ -43,8 +43,8 @@ class PiecewiseLinear:
         return a, r
 
     def w(self, t):
-        a, r = self.inputs(np.atleast_1d(t))
-        return np.concatenate([a[:, 0], r[:, 0]])
+        """The discrete model's input at time t [s]: the alignments (the rate does not enter)."""
+        return self.inputs(np.atleast_1d(t))[0][:, 0]
 
 
 def test_free_response_equals_matrix_exponential():

@@ -59,15 +59,16 @@ def one_dof_model(m, c, k, f_eta, kl, km, cm):
 
 
 def test_single_dof_against_closed_form():
-    # m q'' + (c + 2 f_eta/V) q' + k_total q + Maxwell = (2 f_eta/V) y_t' + kl y_t; Maxwell dynamic
-    # stiffness km cm jw / (km + cm jw). Closed form H = (jw 2 f_eta/V + kl) / Z; tolerance 1e-12.
+    # m q'' + (c + 2 f_eta/V) q' + k_total q + Maxwell = kl y_t (the alignment enters through the
+    # conicity term only, docs/model.md "Track input: the creepages"); Maxwell dynamic stiffness
+    # km cm jw / (km + cm jw). Closed form H = kl / Z; tolerance 1e-12.
     m, c, k, f_eta, kl, km, cm = 1500.0, 2e3, 1e6, 1e5, 3e5, 2e5, 4e3
     model = one_dof_model(m, c, k, f_eta, kl, km, cm)
     f = np.geomspace(0.1, 50, 200)
     w = 2 * np.pi * f
     jw = 1j * w
     Z = -(w**2) * m + jw * (c + 2 * f_eta / V) + k + kl + km * cm * jw / (km + cm * jw)
-    H = (jw * 2 * f_eta / V + kl) / Z
+    H = kl / Z
     np.testing.assert_allclose(receptance(model, V, f)[:, 0], H, rtol=1e-12)
 
 
@@ -76,7 +77,9 @@ def test_quasi_static_response_is_rigid_translation_with_delays(lm):
     # (tolerance 1e-4 at f = 1e-3 Hz); yaw, roll and damper DOFs only with the track's slope, of
     # order w/V [rad/m] times at most l_cx for the dampers (bound 2 w/V l_cx). Delay sign: the rear
     # bogie's wheelsets lag the front bogie's by 2 L_c / V (group delay -phase/w; the bogies are
-    # alike, tolerance 1e-4 s), and every wheelset lags wheelset 1's input by 0 ... tau_4.
+    # alike, tolerance 1e-4 s), and every wheelset follows the alignment under it: its delay is its
+    # own tau_j (tolerance 1e-4 s; with the alignment rate in the lateral creepage, as before the
+    # correction, the wheelsets lagged in between).
     f = np.array([1e-3])
     w = 2 * np.pi * f[0]
     q = receptance(lm, V, f)[0]
@@ -86,7 +89,7 @@ def test_quasi_static_response_is_rigid_translation_with_delays(lm):
     labels, tau = wheelset_delays(lm, V)
     delay = np.array([-np.angle(q[lm.layout.index[label]]) / w for label in labels])
     np.testing.assert_allclose(delay[2:] - delay[:2], 2 * lm.params.L_c / V, atol=1e-4)
-    assert np.all((delay > 0) & (delay < tau[-1]))
+    np.testing.assert_allclose(delay, tau, atol=1e-4)
 
 
 def test_delays_and_superposition(lm):

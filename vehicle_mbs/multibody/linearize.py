@@ -9,7 +9,7 @@
   linearises the ODE2 forces only; the stiffness of the loaded joints (their reaction turning with
   the bodies: a motor's weight on its frame) is added by `constraint_stiffness`. Without it the
   full-physics hunting decay rate was 0.0067 1/s short of the time domain's
-  (validation/multibody_time_domain.md).
+  (validation/time_domain.md).
 - `split(model, M, K, D, N)`: for a left-right symmetric vehicle on straight track the motions
   split exactly into antisymmetric ones (lateral, roll, yaw: the paper's lateral model) and
   symmetric ones (longitudinal, vertical, pitch). The mirror y -> -y flips the y, roll and yaw

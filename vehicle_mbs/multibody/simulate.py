@@ -112,7 +112,7 @@ def wheelbase_spread(model) -> float:
 
 def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
     """Fixed-step implicit settings; Newton relative tolerance 1e-6 (1e-8 gives the same kicked-run
-    eigenvalue to the digits of validation/multibody_time_domain.md, at 10 % more cost)."""
+    eigenvalue to the digits of validation/time_domain.md, at 10 % more cost)."""
     s = exu.SimulationSettings()
     ti = s.timeIntegration
     ti.numberOfSteps = max(1, int(round(duration / step)))
@@ -221,8 +221,8 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             progress(min(k, n_steps), n_steps)
         return state["stop"] is None
 
-    def block(r, status="complete", message="", wall=0.0):
-        T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r] for b in buffers)
+    def block(r, status="complete", message="", wall=0.0):  # a handed-on block owns its arrays (the buffers are reused)
+        T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r].copy() if on_block is not None else b[:r] for b in buffers)
         return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"),
                       state["last"])
 
