@@ -77,7 +77,7 @@ def main(argv=None) -> int:
     t_sim = time.perf_counter()
     runs = run_tasks(simulate_task, [(SCENARIO, [*RUN, *sets], args.duration) for *_, sets in tasks], progress=False)
     t_sim = time.perf_counter() - t_sim
-    rows, ok_all, psd = [], True, {}
+    rows, ok_all, psd, against_before = [], True, {}, []
     for (label, seed, sc, _), trace in zip(tasks, runs):
         fs = sc.run.sample_rate
         keep = trace["time"] >= SKIP
@@ -88,6 +88,7 @@ def main(argv=None) -> int:
             W[side] = sperling_time_domain(a, fs, band=r.band)
             psd.setdefault((label, side), []).append(acceleration_psd(a, fs))
         err = {side: W[side] / float(getattr(r, f"W_{side}")) - 1 for side in W}
+        against_before += [W[side] / BEFORE[label][k] - 1 for k, side in enumerate(("front", "rear"))]
         ok = trace["status"] == "complete" and all(abs(e) < TOLERANCE for e in err.values())
         ok_all &= ok
         rows.append(f"| {label} | {seed} | {scenarios[label][1]:+.4f} | {r.band[0]:.2f}-{r.band[1]:.1f} | "
@@ -125,9 +126,10 @@ def main(argv=None) -> int:
         "creepage is the wheel's material velocity at the contact relative to the motionless rail, over V: with absolute "
         "wheelset coordinates eta = ydot/V - psi, the rail's heading y_t' entering at second order (docs/model.md, \"Track "
         "input: the creepages\"). The 3-D contact computes exactly that; the eigen model carried (ydot - ydot_t)/V - psi "
-        "before (y_w replaced by y_w - y_t in both creepages), and its W were then 4-10 % below the 3-D model's runs (this "
-        "report at 7232f9d against the lateral Exudyn model, which carried the same term, agreed within 1.2 %). The "
-        "frequency-domain W before and after that correction:\n",
+        f"before (y_w replaced by y_w - y_t in both creepages): against those W the runs above differ by "
+        f"{100 * min(against_before):+.1f} .. {100 * max(against_before):+.1f} % (this report at 7232f9d compared them with the "
+        "lateral Exudyn model, which carried the same term, and agreed within 1.2 %). The frequency-domain W before and after "
+        "that correction:\n",
         *before, "",
     ]
     write_report(__file__, "\n".join(lines) + "\n")
