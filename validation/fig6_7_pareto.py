@@ -140,7 +140,9 @@ def why(res, best) -> list[str]:
              "damping rides worse' holds in the stronger form 'has no steady-state ride at all', and its 'optimal c and "
              "b at 0' has no counterpart.\n",
              "**Ride values.** Our Wy are on the eq 16 scale (C1 = 10^0.6); the best compromise of the three-parameter "
-             "case is close to the paper's 1.8, which at the paper-C1 reading would be 17 % lower. The trade-off of "
+             f"case, {best['three-parameter'][0]:.3f}, is {100 * (best['three-parameter'][0] / 1.8 - 1):+.0f} % from the paper's 1.8, "
+             f"and {SCALE * best['three-parameter'][0]:.3f} ({100 * (SCALE * best['three-parameter'][0] / 1.8 - 1):+.0f} %) at the "
+             "paper-C1 reading (every W x 0.83). The trade-off of "
              "Figure 6 (b) is there (more low-conicity damping costs high-conicity ride): the no-inerter Pareto points "
              f"with zeta_low < -0.1 have Wy_high {high.min():.2f}-{high.max():.2f} (median {np.median(high):.2f}, "
              f"{np.sum(high > W_B)} of {len(high)} above 2.6), but the front also reaches zeta_low < -0.1 with Wy_high "
