@@ -92,6 +92,14 @@ def step_convergence():
     return s_eig, rows
 
 
+def decay_window(s) -> float:
+    """Duration [s] of a decay fit's record: ten time constants of the mode s [1/s], at least 2 s and at
+    most 6 s. Beyond that the free response lies in the noise of the Newton tolerance, and the pencil
+    fitted to the noise misses a strongly damped mode (configuration 2 at 350 km/h, sigma -4.54 1/s:
+    over 6 s it found -23.74 +33.76j; over 2 s -4.5417 +33.7689j)."""
+    return float(np.clip(10.0 / abs(s.real), 2.0, 6.0))
+
+
 def decay_fits():
     rows = []
     points = [("3", "300 km/h", 0.3), ("1", "280 km/h", 0.3), ("2", "350 km/h", 0.3), ("1", "350 km/h", 0.05),
@@ -100,7 +108,7 @@ def decay_fits():
         sets = next(v for k, v in CONFIGS.items() if k.startswith(cfg)) + [f"run.speed={speed}", f"wheel_rail.conicity={lam}"]
         sc = load_scenario(SCENARIO, sets)
         s_eig = hunting_eigenvalue(sc)
-        g = growth_rate(sc, sc.run.speed, PAPER, duration=6.0)
+        g = growth_rate(sc, sc.run.speed, PAPER, duration=decay_window(s_eig))
         s_fit = g.fit.nearest(s_eig)
         rows.append({"config": cfg, "speed": speed, "conicity": lam, "s_eig": s_eig, "s_fit": s_fit, "wall": g.wall_time,
                      "err_sigma": abs(s_fit.real / s_eig.real - 1), "err_f": abs(s_fit.imag / s_eig.imag - 1)})
@@ -255,14 +263,16 @@ def main() -> int:
         L.append(f"| {name} | {value:.4g} | " + " | ".join(f"{forced[h][0][name] / value - 1:+.1e}" for h in FORCED_STEPS) + " |")
     L += ["| wall time of the run [s] | " + f"{forced[5e-4][1]:.1f} | " + " | ".join(f"{forced[h][1]:.1f}" for h in FORCED_STEPS) + " |",
           "", "## 2. Decay rate and frequency of kicked runs against the hunting eigenvalue (goal 2 %)\n",
-          "Paper physics against the eigen model, default step, 6 s runs:\n",
-          "| configuration | speed | conicity | eigen s [1/s] | fitted s [1/s] | sigma error | frequency error | within 2 % | wall [s] |",
-          "|---|---|---|---|---|---|---|---|---|"]
+          "Paper physics against the eigen model, default step; each record ten time constants of the eigen model's "
+          "hunting mode long, 2 to 6 s (`decay_window`: beyond, the free response lies in the noise of the Newton "
+          "tolerance and the pencil fitted to the noise missed the strongly damped mode of configuration 2 at 350 km/h):\n",
+          "| configuration | speed | conicity | eigen s [1/s] | record [s] | fitted s [1/s] | sigma error | frequency error | within 2 % | wall [s] |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
     ok_fits = True
     for r in fits:
         ok = r["err_sigma"] < 0.02 and r["err_f"] < 0.02
         ok_fits &= ok
-        L.append(f"| {r['config']} | {r['speed']} | {r['conicity']} | {_s(r['s_eig'])} | {_s(r['s_fit'])} | {r['err_sigma']:.1e} | "
+        L.append(f"| {r['config']} | {r['speed']} | {r['conicity']} | {_s(r['s_eig'])} | {decay_window(r['s_eig']):.1f} | {_s(r['s_fit'])} | {r['err_sigma']:.1e} | "
                  f"{r['err_f']:.1e} | {'yes' if ok else 'NO'} | {r['wall']:.1f} |")
     L += ["", "Full physics against the 3-D model's linearisation (default vehicle; speeds near its critical speed, where the "
           "hunting mode dominates the kicked response), 4 s runs:\n",

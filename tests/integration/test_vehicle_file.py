@@ -149,9 +149,14 @@ def test_the_python_api_of_the_paper_models_refuses_a_vehicle_file(tmp_path):
 
     (tmp_path / "v.toml").write_text(dumps(description_of(load_scenario("type2"))))
     sc = vm.load_scenario(str(_scenario_with_file(tmp_path, "v.toml")))
-    for call in (vm.modes, vm.critical_speed, vm.simulate):
+    for call in (vm.modes, vm.critical_speed):
         with pytest.raises(ScenarioError, match="vehicle.file"):
             call(sc)
+    # simulate runs the 3-D vehicle from the file (run.model = 'auto', conicity contact), the lateral model refuses it
+    with pytest.raises(ScenarioError, match="vehicle.file"):
+        vm.simulate(sc.with_changes(wheel_rail={"contact": "profiles"}))
+    ds = vm.simulate(sc, duration="0.1 s")
+    assert ds.attrs["status"] == "complete" and ds.attrs["model"].startswith("multibody")
 
 
 def test_curving_runs_the_hand_edited_file(tmp_path, capsys):
