@@ -38,8 +38,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import RIDE_PATHS, OUTPUTS, REPO, SCENARIO, header, run, write_report  # noqa: E402
 
 PATHS = RIDE_PATHS + ("vehicle_mbs/multibody", "vehicle_mbs/vehicle")
-#: the time-domain runs: the 3-D vehicle reduced to the paper's assumptions
+#: the time-domain runs: the 3-D vehicle reduced to the paper's assumptions, on the alignment of the
+#: track (the eigen model's only input; with rigid normal contact the 3-D vehicle would also feel the
+#: cross level, as imposed wheelset roll)
 RUN = ["run.model=multibody", "run.physics=paper"]
+COMPONENTS = ("alignment",)
 #: Settling time discarded at the start of each run [s] (the track is faded in over 1 s).
 SKIP = 5.0
 TOLERANCE = 0.05
@@ -75,7 +78,7 @@ def main(argv=None) -> int:
         for seed in range(1, args.seeds + 1):
             tasks.append((label, seed, sc, [*sets, f"track.seed={seed}"]))
     t_sim = time.perf_counter()
-    runs = run_tasks(simulate_task, [(SCENARIO, [*RUN, *sets], args.duration) for *_, sets in tasks], progress=False)
+    runs = run_tasks(simulate_task, [(SCENARIO, [*RUN, *sets], args.duration, COMPONENTS) for *_, sets in tasks], progress=False)
     t_sim = time.perf_counter() - t_sim
     rows, ok_all, psd, against_before = [], True, {}, []
     for (label, seed, sc, _), trace in zip(tasks, runs):
@@ -109,7 +112,8 @@ def main(argv=None) -> int:
         "Frequency domain: pseudo-excitation of the eigen model's dynamic stiffness (400 log-spaced frequencies), "
         "alignment spectrum TB/T 3352 over the scenario's band 0.3-30 Hz clipped to the spectrum's validity "
         "(0.005-0.5 1/m, as the realisation clips it). Time domain: the 3-D vehicle under the paper's assumptions "
-        "(`run.physics = 'paper'`), generalized-alpha, 1 ms step, "
+        "(`run.physics = 'paper'`) on the realisation's alignment alone (the eigen model's input; the cross level, "
+        "which the 3-D vehicle's rigid normal contact would impose as wheelset roll, left out), generalized-alpha, 1 ms step, "
         f"{args.duration:g} s per run, first {SKIP:g} s discarded, Welch PSD with 10 s Hann segments; "
         f"{args.seeds} realisations (track seeds 1-{args.seeds}) per case, run by `vehicle_mbs.sweep.run_tasks` on the local "
         f"pool ({t_sim:.0f} s wall for {len(tasks)} runs, {sum(r['wall_time'] for r in runs) / (len(tasks) * args.duration):.2f} s of "

@@ -214,16 +214,16 @@ def _bar(total: int, desc: str):
 
 def simulate_task(task) -> dict:
     """Monte-Carlo task: one time-domain run of the 3-D vehicle (run.physics) for `task` = (scenario
-    file or preset, list of 'section.key=value' overrides, duration [s]) over the scenario's track
-    (its seed); the car body floor accelerations [m/s^2] at run.sample_rate and the run status.
-    (Scenario objects do not pickle: the worker loads the scenario.)"""
+    file or preset, list of 'section.key=value' overrides, duration [s][, irregularity components or
+    None: all]) over the scenario's track (its seed); the car body floor accelerations [m/s^2] at
+    run.sample_rate and the run status. (Scenario objects do not pickle: the worker loads the scenario.)"""
     from .multibody import signals
     from .multibody.simulate import simulate_scenario
     from .scenario import load_scenario
 
-    source, overrides, duration = task
+    source, overrides, duration, *components = task
     scenario = load_scenario(source, list(overrides))
-    model, rec = simulate_scenario(scenario, duration)
+    model, rec = simulate_scenario(scenario, duration, components=components[0] if components else None)
     a = signals.compute(model, rec, slice(None), scenario.vehicle.params.h_floor)
     return {"time": rec.time, "carbody_acc_front": a["carbody_acc_front"], "carbody_acc_rear": a["carbody_acc_rear"],
             "status": rec.status, "wall_time": rec.wall_time}

@@ -12,11 +12,15 @@ adds to the linear equations (large-rotation kinematics: second order in the amp
 here) and by the track input: the 3-D model reads the irregularity sampled every 5 cm along the track
 (multibody.simulate.TRACK_STEP), the discrete path the feed sampled in time (track_alignment: 1.8e-4).
 
-Both take the track input through the rolling-radius difference only: the lateral creepage is that
-of a wheel on a rail fixed in space, eta = ydot/V - psi, without the alignment rate (docs/model.md,
-"Track input: the creepages"; before that correction the eigen model carried (ydot - ydot_t)/V and the
-signals differed by 1.2-2.1 times their maxima). Measured at 1 ms: 9.5e-4, 1.2e-3 (car body front,
-rear), 5.5e-3 (frames) and 7.2e-4 (wheelsets) of each signal's maximum, the generalized-alpha error.
+Both take the alignment through the rolling-radius difference only: the lateral creepage is that of
+a wheel on a rail fixed in space, eta = ydot/V - psi, without the alignment rate (docs/model.md,
+"Track input: the creepages"; before that correction the eigen model carried (ydot - ydot_t)/V and
+the signals differed by 1.2-2.1 times their maxima). The eigen model has the alignment as its only
+track input; the 3-D vehicle's rigid normal contact holds the wheelsets' bounce and roll at the
+track's, so it also feels the cross level (imposed wheelset roll, passed on by the suspension): the
+3-D runs here take the alignment alone, and test_cross_level_is_felt_by_the_3d_model measures the
+rest. Measured at 1 ms: 7.4e-4, 9.3e-4 (car body front, rear), 5.3e-3 (frames) and 4.3e-4
+(wheelsets) of each signal's maximum, 3.95-4.03 times that at 2 ms: the generalized-alpha error.
 """
 
 import numpy as np
@@ -42,9 +46,11 @@ def scenario(step="1 ms"):
                                                          f"run.step={step}"])
 
 
-def exudyn(sc, duration=DURATION):
-    """The 3-D vehicle under the paper's assumptions over the scenario's track: time, status, message and the signals."""
-    model, rec = simulate_scenario(sc.with_changes(run={"model": "multibody", "physics": "paper"}), duration)
+def exudyn(sc, duration=DURATION, components=("alignment",)):
+    """The 3-D vehicle under the paper's assumptions over the scenario's track (its irregularity
+    `components`: by default the alignment, the eigen model's only input): time, status, message and
+    the signals."""
+    model, rec = simulate_scenario(sc.with_changes(run={"model": "multibody", "physics": "paper"}), duration, components=components)
     return {"time": rec.time, "status": rec.status, "message": rec.message,
             **signals.compute(model, rec, slice(None), sc.vehicle.params.h_floor)}
 
@@ -111,3 +117,15 @@ def test_stops_at_the_flange_clearance_like_exudyn():
     assert fast["status"] == ref["status"] == "diverged"
     assert fast["message"] == ref["message"]
     assert len(fast["time"]) == len(ref["time"])
+
+
+def test_cross_level_is_felt_by_the_3d_model(runs):
+    # with every component of the TB/T 3352 realisation the 3-D run differs from the fast path (which has
+    # the alignment only) by far more than the integrator's error (measured 0.25 car body front, 0.67
+    # frames, 0.16 wheelsets of each maximum; 0.36 car body rear); without the cross level (alignment
+    # and gauge: measured 7.1e-4 car body front, 5.3e-3 frames) it agrees as on the alignment alone
+    fast, _ = runs["1 ms"]
+    ref = exudyn(scenario(), components=None)
+    assert difference(fast, ref, "frame_acc") > 0.1 and difference(fast, ref, "carbody_acc_front") > 0.05
+    ref = exudyn(scenario(), components=("alignment", "gauge", "vertical"))
+    assert difference(fast, ref, "carbody_acc_front") < 4e-3 and difference(fast, ref, "frame_acc") < 1e-2

@@ -7,10 +7,12 @@
   distance (absolute coordinates: no delays to compute). Alignment with its slope (the
   rails' heading), vertical level, cross level and gauge deviation. Elastic normal contact feels
   all four (tests/integration/test_multibody_time_domain.py). Rigid normal contact holds every
-  wheelset's bounce and roll at the design track's: vertical level, cross level and the wheelset
-  drop of a gauge deviation are then not felt (no vertical or roll motion, and Q keeps its static
-  value); alignment acts, and a gauge deviation only through the rolling radii in the longitudinal
-  creepages (the conicity contact's spin follows the mean radius: no net braking).
+  wheelset's bounce and roll at the track's (its trolley follows the track table, irregularity
+  included): vertical level and cross level are imposed wheelset motions, which the suspension
+  passes on (the paper's model has the alignment only: tests/integration/test_discrete_vs_exudyn.py
+  measures the cross level's share); the wheelset drop of a gauge deviation is not felt, and a gauge
+  deviation acts only through the rolling radii in the longitudinal creepages (the conicity contact's
+  spin follows the mean radius: no net braking).
 - Solver: Exudyn's implicit generalized-alpha (spectral radius `spectral_radius`, 1.0 when decay
   rates are read) or TrapezoidalIndex2, fixed step, modified Newton; a Maxwell stroke gets
   builder.STROKE_MASS so that initial accelerations are consistent.
@@ -81,10 +83,12 @@ class Record:
         return self.simulated_time / self.wall_time if self.wall_time > 0 else math.inf
 
 
-def set_scenario_track(model, scenario, duration: float, stretch: float | None = None, scale: float = 1.0) -> None:
+def set_scenario_track(model, scenario, duration: float, stretch: float | None = None, scale: float = 1.0,
+                       components: tuple | None = None) -> None:
     """Give `model` the track of `scenario`'s [track] section for a run of `duration` [s]: its design
     (track.sections or track.design; straight without) with the irregularity, from s = -(wheelbase
-    spread) - 10 m to V duration + 10 m (multibody.track; stretch [m] and scale [-] as in track.laid)."""
+    spread) - 10 m to V duration + 10 m (multibody.track; stretch [m] and scale [-] as in track.laid;
+    components: only these irregularity components, e.g. ('alignment',), None: all)."""
     from ..track import from_scenario
     from ..track.design import from_scenario as design_of
 
@@ -92,6 +96,8 @@ def set_scenario_track(model, scenario, duration: float, stretch: float | None =
     if scenario.track.irregularity == "none" and design is None:
         return
     irr = None if scenario.track.irregularity == "none" else from_scenario(scenario)
+    if irr is not None and components is not None:
+        irr = irr.only(components)
     set_design_track(model, design, irr, duration, stretch, scale)
 
 
@@ -285,10 +291,11 @@ def constraint_wheel_loads(model, sign: float = 1.0) -> np.ndarray:
     return out
 
 
-def simulate_scenario(scenario, duration: float | None = None, progress=None, on_block=None):
+def simulate_scenario(scenario, duration: float | None = None, progress=None, on_block=None, components: tuple | None = None):
     """The 3-D model of `scenario` (run.physics, at run.speed) in static equilibrium, run over the
-    scenario's track for `duration` [s] (default run.duration) with its run settings, kick and flange
-    clearance: (model, Record); progress and on_block as in simulate."""
+    scenario's track (only its irregularity `components` if given, see set_scenario_track) for
+    `duration` [s] (default run.duration) with its run settings, kick and flange clearance:
+    (model, Record); progress and on_block as in simulate."""
     from .builder import STROKE_MASS
     from .crosscheck import build_scenario
     from .physics import PHYSICS
@@ -296,7 +303,7 @@ def simulate_scenario(scenario, duration: float | None = None, progress=None, on
     run = scenario.run
     duration = run.duration if duration is None else duration
     model = build_scenario(scenario, PHYSICS[run.physics], stroke_mass=STROKE_MASS)
-    set_scenario_track(model, scenario, duration)
+    set_scenario_track(model, scenario, duration, components=components)
     rec = simulate(model, duration, run.step, run.sample_rate, kick=scenario.track.kick, clearance=scenario.wheel_rail.flange_clearance,
                    integrator=run.integrator, progress=progress, on_block=on_block)
     return model, rec

@@ -125,6 +125,13 @@ class TrackIrregularity:
             out[name] = b00 * y[i] + b10 * m[i] + b01 * y[i + 1] + b11 * m[i + 1]
         return out
 
+    def only(self, components) -> "TrackIrregularity":
+        """The same track with only `components` (names of COMPONENTS); the others zero."""
+        keep = tuple(components)
+        return TrackIrregularity(self._x, {c: self._values[COMPONENTS.index(c)] for c in keep}, periodic=self.periodic,
+                                 description=f"{self.description} ({', '.join(keep)} only)", bands=self.bands,
+                                 slopes={c: self._slopes[COMPONENTS.index(c)] for c in keep})
+
     def at(self, x, components=COMPONENTS) -> dict[str, np.ndarray]:
         """Irregularity values [m] at distances x [m] (any array shape), by component."""
         return self._hermite(x, components, derivative=False)
