@@ -19,14 +19,18 @@ def test_ramp_distance_is_the_integral_of_its_speed():
 
 
 def test_trolleys_move_by_the_distance_of_the_speed_law():
-    """Straight ideal track: a held body's x offset is x_b + D(t); without a law, x_b + V t."""
+    """Straight ideal track: a held body's trolley is at x_b + D(t); without a law, x_b + V t; `place`
+    moves its Exudyn ground there."""
+    import exudyn as exu
+
     law = Ramp(80.0, 60.0, 2.0, 1.0)
-    moving, constant = Trolleys(80.0, {"static": False}, law), Trolleys(80.0, {"static": False})
+    mbs = exu.SystemContainer().AddSystem()
+    moving, constant = Trolleys(mbs, 80.0, law), Trolleys(mbs, 80.0)
     for tr in (moving, constant):
         tr.add((3.0, 0.0, 1.2))
     for t in (0.5, 4.0, 20.0):
-        assert moving.offsets(0, t, ("x",))[0] == pytest.approx(3.0 + law.distance(t), rel=1e-14)
-        assert constant.offsets(0, t, ("x",))[0] == pytest.approx(3.0 + 80.0 * t, rel=1e-14)
-    static = Trolleys(80.0, {"static": True}, law)
-    static.add((3.0, 0.0, 1.2))
-    assert np.allclose(static.offsets(0, 5.0, ("x",)), [3.0, 0, 0, 0, 0, 0])
+        assert moving.poses(t)[0][0] == pytest.approx([3.0 + law.distance(t), 0.0, 1.2], rel=1e-14)
+        assert constant.poses(t)[0][0] == pytest.approx([3.0 + 80.0 * t, 0.0, 1.2], rel=1e-14)
+        assert np.array_equal(constant.poses(t)[1][0], np.eye(3))
+    moving.place(4.0)
+    assert np.asarray(mbs.GetObjectParameter(moving.grounds[0], "referencePosition")) == pytest.approx([3.0 + law.distance(4.0), 0.0, 1.2])

@@ -119,10 +119,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     d = description
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    ground = mbs.AddObject(eii.ObjectGround())
-    clock = {"static": False}
-
-    trolleys = Trolleys(speed, clock, motion)
+    trolleys = Trolleys(mbs, speed, motion)
 
     bodies = {b.name: b for b in d.bodies}
     nodes, objects, markers = {}, {}, {}
@@ -162,10 +159,9 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     if physics.normal == "rigid":
         for w in d.wheelsets:
             held.setdefault(w.body, []).extend(m for m in ("z", "roll") if m in bodies[w.body].free)
-    ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
     normal_locks = {}  # wheelset -> {motion: the trolley joint that holds it as rigid normal contact}
     for name, motions in held.items():
-        joints = _hold_to_trolley(mbs, trolleys, ground_marker, rigid_marker(name, bodies[name].cg), name, bodies[name].cg, motions)
+        joints = _hold_to_trolley(mbs, trolleys, rigid_marker(name, bodies[name].cg), name, bodies[name].cg, motions)
         if physics.normal == "rigid" and name in {w.body for w in d.wheelsets}:
             normal_locks[name] = {m: joint for joint, held_motions in joints for m in held_motions if m in ("z", "roll")}
 
@@ -228,7 +224,7 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         node = mbs.GetNode(n)
         if node["nodeType"] == "GenericODE2":
             labels[mbs.GetNodeODE2Index(n)] = node["name"]
-    state = {"clock": clock, "g": g, "k_r": k_r, "trolleys": trolleys, "normal_locks": normal_locks}
+    state = {"g": g, "k_r": k_r, "trolleys": trolleys, "normal_locks": normal_locks}
     if axial is not None:  # global ODE2 index of each coordinate of the axial user object
         state["axial_columns"] = np.array([mbs.GetNodeODE2Index(nodes[name]) + k for name in rigid for k in range(6)]
                                           + [mbs.GetNodeODE2Index(node) for node in internal_nodes])
@@ -239,11 +235,11 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     return model
 
 
-def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) -> list:
+def _hold_to_trolley(mbs, trolleys, marker, name, cg, motions) -> list:
     """Hold `motions` of body `name` to its trolley (module trolley): the translations and the first
     rotation in one ObjectJointGeneric, each further rotation in one of its own; returns
     [(joint object number, the motions it holds)]."""
-    k = trolleys.add(cg)
+    trolley = trolleys.add(cg)
     translations = tuple(m for m in motions if m in TRANSLATIONS)
     rotations = [m for m in MOTIONS if m in ROTATIONS and m in motions]
     groups = [(translations, rotations[:1])] + [((), [r]) for r in rotations[1:]]
@@ -252,12 +248,7 @@ def _hold_to_trolley(mbs, trolleys, ground_marker, marker, name, cg, motions) ->
         if not moves and not turns:
             continue
         axes = [1 if m in moves or m in turns else 0 for m in MOTIONS]
-
-        def offset(mbs_, t, itemNumber, parameters, k=k, moves=moves):
-            return trolleys.offsets(k, t, moves)
-
-        number = mbs.AddObject(eii.ObjectJointGeneric(name=f"trolley_{name}_{n}", markerNumbers=[ground_marker, marker], constrainedAxes=axes,
-                                                      offsetUserFunction=offset))
+        number = mbs.AddObject(eii.ObjectJointGeneric(name=f"trolley_{name}_{n}", markerNumbers=[trolley, marker], constrainedAxes=axes))
         joints.append((number, tuple(moves) + tuple(turns)))
     return joints
 

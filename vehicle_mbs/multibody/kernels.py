@@ -286,11 +286,36 @@ def track_frame(rows, s0, ds, s_origin, px, py, s_guess, O, Rt):
         if abs(f) < 1e-12 * (1.0 + abs(s)):
             break
     h, r, g = _track_sample(rows, s0, ds, s, O)
+    _track_rotation(h, r, Rt)
+    return s, g
+
+
+@njit(cache=True)
+def _track_rotation(h, r, Rt):
+    """Rt = Rz(h) Rx(r) (3 x 3) of heading h and roll r [rad]."""
     ch, sh, cr, sr = math.cos(h), math.sin(h), math.cos(r), math.sin(r)
     Rt[0, 0], Rt[0, 1], Rt[0, 2] = ch, -sh * cr, sh * sr
     Rt[1, 0], Rt[1, 1], Rt[1, 2] = sh, ch * cr, -ch * sr
     Rt[2, 0], Rt[2, 1], Rt[2, 2] = 0.0, sr, cr
-    return s, g
+
+
+@njit(cache=True)
+def trolley_poses(rows, s0, ds, s_origin, s, yz, P, R):
+    """Pose of each trolley k (module trolley) at its distance s (k) [m] with the lateral and vertical
+    offsets yz (k, 2) [m] of its body: origin P (k, 3) = O(s) + R_t(s) (0, y, z) [m] and rotation
+    R (k, 3, 3) = R_t(s). An empty table is the ideal straight track along x."""
+    O = np.empty(3)
+    for k in range(s.shape[0]):
+        if rows.shape[1] < 2:
+            O[0], O[1], O[2] = s[k] + s_origin, 0.0, 0.0
+            for i in range(3):
+                for j in range(3):
+                    R[k, i, j] = 1.0 if i == j else 0.0
+        else:
+            h, r, _ = _track_sample(rows, s0, ds, s[k], O)
+            _track_rotation(h, r, R[k])
+        for i in range(3):
+            P[k, i] = O[i] + R[k, i, 1] * yz[k, 0] + R[k, i, 2] * yz[k, 1]
 
 
 @njit(cache=True)

@@ -74,8 +74,6 @@ def constraint_stiffness(model) -> np.ndarray:
         solver.ComputeJacobianAE(mbs, 1.0, 0.0, 0.0, False)
         return np.asarray(solver.GetSystemJacobian())[:n, n:] @ lam
 
-    clock = model.state["clock"]
-    clock["static"] = True
     solver.InitializeSolver(mbs, s)
     try:
         base = reactions(q0)
@@ -87,7 +85,6 @@ def constraint_stiffness(model) -> np.ndarray:
                 K[:, i] = -(reactions(q0 + e) - base) / CONSTRAINT_STEP
     finally:
         solver.FinalizeSolver(mbs, s)
-        clock["static"] = False
         mbs.systemData.SetODE2Coordinates(q0.tolist())
     return K
 
@@ -228,12 +225,7 @@ def equilibrium(model, relative_epsilon: float = RELATIVE_EPSILON) -> dict:
     """Levelling (with gravity), then Exudyn's static solver; the solution becomes the initial state.
     Returns the levelling result and the largest static displacement from the reference [m or rad]."""
     info = level(model) if model.physics.gravity else {"preloads_N": {}, "residual_N": 0.0}
-    clock = model.state["clock"]
-    clock["static"] = True
-    try:
-        ok = model.mbs.SolveStatic(settings(relative_epsilon))
-    finally:
-        clock["static"] = False
+    ok = model.mbs.SolveStatic(settings(relative_epsilon))
     if not ok:
         raise RuntimeError("the static equilibrium solve did not converge")
     q = np.asarray(model.mbs.systemData.GetODE2Coordinates())

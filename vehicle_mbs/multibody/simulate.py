@@ -155,10 +155,12 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0}
     dt_sample = stride * step
     buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
+    trolleys = model.state["trolleys"]
 
     def pre_step(mbs_, t):
         # Exudyn passes the end time of the coming step; the state is at its start: the previous
         # step's end, or the same start again when the solver retries a step with a smaller one
+        trolleys.place(t)
         start = state["start"] if t < state["end"] - 1e-12 else state["end"]
         state["start"], state["end"] = start, t
         k = state["step"]
@@ -198,6 +200,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     old = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)} if main else {}
     printing = exu.config.printToConsole
     exu.config.printToConsole = False
+    trolleys.place(0.0)
     start = _time.perf_counter()
     try:
         try:
@@ -206,6 +209,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             ok = False
     finally:
         wall = _time.perf_counter() - start
+        trolleys.place(0.0)  # the model at rest again (static solves, linearisation)
         exu.config.printToConsole = printing
         for sig, handler in old.items():
             signal.signal(sig, handler)
