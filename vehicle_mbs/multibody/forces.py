@@ -75,29 +75,25 @@ class AxialElements:
         self.m = len(self.refs)
         self.n = 6 * self.m + n_internal
         self.stroke_mass = float(stroke_mass)
-        self.ia = np.array([s.slot_a for s in specs], dtype=np.int64)
-        self.ib = np.array([s.slot_b for s in specs], dtype=np.int64)
-        self.ra = np.array([s.r_a for s in specs], dtype=float)
-        self.rb = np.array([s.r_b for s in specs], dtype=float)
-        self.axis = np.array([s.axis for s in specs], dtype=float)
-        self.delta0 = np.array([s.delta0 for s in specs], dtype=float)
-        self.kind = np.array([self.KINDS[s.params["model"]] if s.kind == "yaw_damper" else {"maxwell": 3, "bump_stop": 4}[s.kind]
-                              for s in specs], dtype=np.int64)
+        ia = np.array([s.slot_a for s in specs], dtype=np.int64)
+        ib = np.array([s.slot_b for s in specs], dtype=np.int64)
+        kind = [self.KINDS[s.params["model"]] if s.kind == "yaw_damper" else {"maxwell": 3, "bump_stop": 4}[s.kind] for s in specs]
         p = [s.params for s in specs]
         stiff = lambda q: q["stiffness"] if "stiffness" in q else q.get("k_series", 0.0)  # noqa: E731
-        self.k = np.array([float(stiff(q)) for q in p])
-        self.c = np.array([float(q.get("damping", q.get("c", 0.0))) if s.kind != "bump_stop" else 0.0 for s, q in zip(specs, p)])
-        self.b = np.array([float(q["b"]) if q.get("model") in ("three-parameter", "pure-damping") else 0.0 for q in p])
-        self.m_vm = np.array([float(q.get("virtual_mass", 0.0)) for q in p])
-        self.blow = np.array([float(q.get("blow_off_force", math.inf)) for q in p])
-        self.ratio = np.array([float(q.get("blow_off_ratio", 0.1)) for q in p])
-        self.limit = np.array([float(q["clearance"]) if s.kind == "bump_stop" else float(q.get("stroke_limit", math.inf))
-                               for s, q in zip(specs, p)])
-        self.k_stop = np.array([float(q.get("stop_stiffness", 5e7)) for q in p])
-        self.col_s = np.array([self.n if s.internal is None else 6 * self.m + s.internal for s in specs], dtype=np.int64)
-        cols_a = 6 * self.ia[:, None] + np.arange(6)[None, :]
-        cols_b = 6 * self.ib[:, None] + np.arange(6)[None, :]
-        self.cols = np.ascontiguousarray(np.concatenate([cols_a, cols_b, self.col_s[:, None]], axis=1), dtype=np.int64)
+        k = [float(stiff(q)) for q in p]
+        c = [float(q.get("damping", q.get("c", 0.0))) if s.kind != "bump_stop" else 0.0 for s, q in zip(specs, p)]
+        b = [float(q["b"]) if q.get("model") in ("three-parameter", "pure-damping") else 0.0 for q in p]
+        m_vm = [float(q.get("virtual_mass", 0.0)) for q in p]
+        blow = [float(q.get("blow_off_force", math.inf)) for q in p]
+        ratio = [float(q.get("blow_off_ratio", 0.1)) for q in p]
+        limit = [float(q["clearance"]) if s.kind == "bump_stop" else float(q.get("stroke_limit", math.inf)) for s, q in zip(specs, p)]
+        k_stop = [float(q.get("stop_stiffness", 5e7)) for q in p]
+        col_s = np.array([self.n if s.internal is None else 6 * self.m + s.internal for s in specs], dtype=np.int64)
+        cols = np.concatenate([6 * ia[:, None] + np.arange(6)[None, :], 6 * ib[:, None] + np.arange(6)[None, :], col_s[:, None]], axis=1)
+        # the kernel's two tables, one row per element (kernels.AXIAL_INTS and the 13 columns, AXIAL_FLOATS)
+        self._ints = np.ascontiguousarray(np.column_stack([ia, ib, kind, col_s, cols]), dtype=np.int64)
+        self._floats = np.ascontiguousarray(np.column_stack([[s.r_a for s in specs], [s.r_b for s in specs], [s.axis for s in specs],
+                                                             [s.delta0 for s in specs], k, c, b, m_vm, blow, ratio, limit, k_stop]), dtype=float)
         self._force = np.zeros(self.n)
         self._mass = np.zeros((self.n, self.n))
         self.outputs = np.zeros((len(specs), 2))
@@ -107,9 +103,8 @@ class AxialElements:
         """Generalised forces (n,) [N, N*m] and mass matrix (n, n) [kg, kg*m, kg*m^2] at (q, qd)."""
         q, qd = list(q), list(qd)  # Exudyn passes lists; the cache compares them in C
         if (q, qd) != self._key:
-            kernels.axial_terms(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self.refs, self.ia, self.ib, self.ra, self.rb,
-                                self.axis, self.delta0, self.kind, self.col_s, self.k, self.c, self.b, self.m_vm, self.blow, self.ratio,
-                                self.limit, self.k_stop, self.stroke_mass, self.cols, self.n, self._force, self._mass, self.outputs)
+            kernels.axial_terms(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self.refs, self._ints, self._floats,
+                                self.stroke_mass, self._force, self._mass, self.outputs)
             self._key = (q, qd)
         return self._force, self._mass
 

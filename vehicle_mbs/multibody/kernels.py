@@ -112,15 +112,31 @@ def _stop(k, e, limit):
     return 0.0
 
 
+#: Columns of the axial elements' integer table (`axial_terms`): node slots of A and B, kind, the
+#: internal coordinate, then the 13 object coordinates of A (6), B (6) and the internal one.
+AXIAL_INTS = ("slot_a", "slot_b", "kind", "col_s")
+#: Columns of their float table: points in A's and B's frames [m], axis in A's frame, reference
+#: elongation [m], k [N/m], c [N*s/m], b [kg], virtual mass [kg], blow-off force [N], blow-off ratio,
+#: stroke limit or clearance [m], stop stiffness [N/m].
+AXIAL_FLOATS = ("ra_x", "ra_y", "ra_z", "rb_x", "rb_y", "rb_z", "axis_x", "axis_y", "axis_z", "delta0", "k", "c", "b", "m_vm",
+                "blow", "ratio", "limit", "k_stop")
+
+
 @njit(cache=True)
-def axial_terms(q, qd, refs, ia, ib, ra, rb, axis, delta0, kind, col_s, k, c, b, m_vm, blow, ratio, limit, k_stop,
-                stroke_mass, cols, n, force, mass, outputs):
+def axial_terms(q, qd, refs, ints, floats, stroke_mass, force, mass, outputs):
     """Generalised forces (n) and mass matrix (n x n) of the axial elements (forces module docstring).
 
-    kind per element: 0 three-parameter / no-inerter yaw damper (b = 0 for no-inerter), 1 pure damping,
-    2 pure stiffness, 3 Maxwell, 4 bump stop. cols (k_el, 13): object coordinates of A (6), B (6) and
-    the internal coordinate (n = none). outputs (k_el, 2): elongation [m] and its rate [m/s].
+    One row per element in ints (AXIAL_INTS, then the 13 object coordinates cols) and floats
+    (AXIAL_FLOATS): kind 0 three-parameter / no-inerter yaw damper (b = 0 for no-inerter), 1 pure
+    damping, 2 pure stiffness, 3 Maxwell, 4 bump stop; an object coordinate n means none.
+    outputs (k_el, 2): elongation [m] and its rate [m/s]. (Few arguments: numba's dispatch costs
+    about 0.25 us per argument.)
     """
+    n = force.shape[0]
+    ia, ib, kind, col_s, cols = ints[:, 0], ints[:, 1], ints[:, 2], ints[:, 3], ints[:, 4:]
+    ra, rb, axis, delta0 = floats[:, 0:3], floats[:, 3:6], floats[:, 6:9], floats[:, 9]
+    k, c, b, m_vm, blow, ratio, limit, k_stop = (floats[:, 10], floats[:, 11], floats[:, 12], floats[:, 13], floats[:, 14], floats[:, 15],
+                                                 floats[:, 16], floats[:, 17])
     force[:] = 0.0
     mass[:, :] = 0.0
     la, Pa, Va, Ja, Aa = np.empty(3), np.empty(3), np.empty(3), np.empty((3, 6)), np.empty(3)
@@ -358,14 +374,27 @@ def _wheelset_forces(Q, k, S0, S1, S2, M, G, R, w, I_y, Omega, gyro):
         Q[o + 3 + j] = G[0, j] * M[0] + G[1, j] * M[1] + G[2, j] * M[2]
 
 
+#: The conicity kernel's parameters (`conicity_contact`): the track table's start and step [m] and
+#: the ground x of s = 0 [m], conicity [-], speed V [m/s], elastic normal contact (1/0), contact
+#: stiffness k_r [N/m], sine and cosine of the cone angle, gyroscopic moment (1/0), roll rate in the
+#: creepages (1/0).
+CONICITY_PARAMETERS = ("s0", "ds", "s_origin", "conicity", "V", "elastic", "k_r", "sin_g", "cos_g", "gyro", "roll_creep")
+#: ... and its columns per wheelset: reference centre [m], r0, l0 [m], f_xi, f_eta [N], spin inertia
+#: I_y [kg*m^2], static penetration of the left and right wheel [m].
+CONICITY_WHEELSET = ("ref_x", "ref_y", "ref_z", "r0", "l0", "f_xi", "f_eta", "I_y", "preload_L", "preload_R")
+
+
 @njit(cache=True)
-def conicity_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, r0, l0, f_xi, f_eta, I_y, conicity, V, elastic, k_r, preload,
-                     sin_g, cos_g, gyro, roll_creep, Q, wheel):
+def conicity_contact(q, qd, rows, par, ws, s_last, Q, wheel):
     """Generalised forces Q (6 k) of k wheelsets and per wheel (k, 2, 8): xi, eta [-], N, F_x, F_y [N]
     (creep, track frame), the lateral position relative to the track [m], and the total lateral and
-    vertical contact force on the wheel [N] (track frame) (wheel_rail module docstring). Each wheelset
-    reads the track frame at its own distance (`track_frame`, s_last (k) [m] the previous distances,
-    updated); roll_creep False leaves the wheelset's roll rate out of the contact points' velocity."""
+    vertical contact force on the wheel [N] (track frame) (wheel_rail module docstring). par: the
+    CONICITY_PARAMETERS, ws (k, CONICITY_WHEELSET). Each wheelset reads the track frame at its own
+    distance (`track_frame`, s_last (k) [m] the previous distances, updated); roll_creep 0 leaves the
+    wheelset's roll rate out of the contact points' velocity."""
+    s0, ds, s_origin, conicity, V, k_r, sin_g, cos_g = par[0], par[1], par[2], par[3], par[4], par[6], par[7], par[8]
+    elastic, gyro, roll_creep = par[5] != 0.0, par[9] != 0.0, par[10] != 0.0
+    refs, r0, l0, f_xi, f_eta, I_y, preload = ws[:, 0:3], ws[:, 3], ws[:, 4], ws[:, 5], ws[:, 6], ws[:, 7], ws[:, 8:10]
     p, v, R, G, w, a = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
     rho, wt, vc, F, M, t = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     O, Rt, d, rel, Ft = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)

@@ -58,17 +58,24 @@ class ConicityContact:
         self.motion = None  # a speed law (vehicle_mbs.motion) that sets `speed` at each call's time, or None
         self._Q = np.zeros(6 * self.k)
         self._wheel = np.zeros((self.k, 2, 8))
+        # the kernel's parameters (kernels.CONICITY_PARAMETERS; the track's and V set at each call) and
+        # per-wheelset table (kernels.CONICITY_WHEELSET, the preloads set by set_static_load)
+        self._par = np.array([0.0, 0.0, 0.0, self.conicity, self.speed, float(normal == "elastic"), self.k_r, self.sin_g, self.cos_g,
+                              float(gyroscopic), float(roll_creep)])
+        self._ws = np.ascontiguousarray(np.column_stack([self.refs, self.r0, self.l0, self.f_xi, self.f_eta, self.I_y, self.preload]))
         self.set_track(ideal())
 
     def set_track(self, track: TrackTable) -> None:
         """The track the wheelsets run on (multibody.track.TrackTable)."""
         self.track = track
         self._rows = np.ascontiguousarray(track.rows, dtype=float)
+        self._par[:3] = track.s0, track.ds, track.s_origin
         self.s_last = np.full(self.k, np.nan)  # each wheelset's distance along the track at the last call [m]
 
     def set_static_load(self, k: int, side: int, load: float) -> None:
         """Static penetration of wheel (k, side) [m] that carries `load` [N] at the reference position."""
         self.preload[k, side] = load / self.k_r
+        self._ws[k, 8 + side] = self.preload[k, side]
 
     def kick_pose(self, k: int, y: float) -> tuple[float, float]:
         """Rise [m] and roll [rad] that keep both wheels of wheelset k shifted by y [m] on their
@@ -76,11 +83,9 @@ class ConicityContact:
         return 0.0, self.conicity * y / self.l0[k]
 
     def _call(self, q, qd):
-        t = self.track
-        kernels.conicity_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, t.s0, t.ds, t.s_origin,
-                                 self.s_last, self.refs, self.r0, self.l0, self.f_xi, self.f_eta, self.I_y, self.conicity, self.speed,
-                                 self.normal == "elastic", self.k_r, self.preload, self.sin_g, self.cos_g, self.gyroscopic,
-                                 self.roll_creep, self._Q, self._wheel)
+        self._par[4] = self.speed
+        kernels.conicity_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, self._par, self._ws, self.s_last,
+                                 self._Q, self._wheel)
 
     def evaluate(self, t, q, qd):
         """Per wheelset and wheel (k, 2): creepages xi, eta [-], normal force N [N], creep forces F_x,
