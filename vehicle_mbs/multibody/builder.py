@@ -239,8 +239,8 @@ def _hold_to_trolley(mbs, trolleys, marker, name, cg, motions) -> list:
     """Hold `motions` of body `name` to its trolley (module trolley): the translations and the first
     rotation in one ObjectJointGeneric, each further rotation in one of its own; returns
     [(joint object number, the motions it holds)]."""
-    trolley = trolleys.add(cg)
     translations = tuple(m for m in motions if m in TRANSLATIONS)
+    trolley = trolleys.add(cg, bool(translations))
     rotations = [m for m in MOTIONS if m in ROTATIONS and m in motions]
     groups = [(translations, rotations[:1])] + [((), [r]) for r in rotations[1:]]
     joints = []

@@ -156,6 +156,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     dt_sample = stride * step
     buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
     trolleys = model.state["trolleys"]
+    rigid = bool(model.state.get("normal_locks"))  # rigid normal contact: the constraints carry a share of Q
 
     def pre_step(mbs_, t):
         # Exudyn passes the end time of the coming step; the state is at its start: the previous
@@ -170,20 +171,22 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
         if start < state["next"] - 1e-6 * step:
             return True
         state["next"] += dt_sample
-        q = np.asarray(mbs_.systemData.GetODE2Coordinates())
-        if not np.all(np.isfinite(q)):
+        sd = mbs_.systemData
+        q = np.asarray(sd.GetODE2Coordinates())
+        if not math.isfinite(q.sum()):  # a NaN or an infinity anywhere (or a sum beyond 1e308)
             state["stop"] = ("diverged", f"non-finite state at t = {start:.3f} s")
             return False
         r = state["row"]
         if r == buffers[0].shape[0]:  # more samples than planned (retried steps): grow
             buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
         Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
-        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
+        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
         state["row"] = r + 1
         if contact is not None and n_ws:
             out = contact.evaluate(start, q[cols], QDb[r][cols])
-            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = (out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"],
-                                                    out["eta"], out["y_rel"])
+            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
+            if rigid:
+                Lb[r] += constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN)
             if np.abs(YRb[r]).max() > clearance:
                 state["stop"] = ("diverged", f"wheelset beyond {clearance * 1e3:.1f} mm from the track centre line at t = {start:.3f} s")
         if progress is not None and k % 500 == 0:

@@ -40,6 +40,7 @@ class Trolleys:
         self._rows = np.zeros((6, 0))
         self.refs, self._yz = np.zeros((0, 3)), np.zeros((0, 2))
         self.grounds: list[int] = []
+        self._placed: list[int] = []  # the trolleys whose origin matters (they hold translations)
         self._P, self._R = np.zeros((0, 3)), np.zeros((0, 3, 3))
 
     def set_track(self, track) -> None:
@@ -48,14 +49,17 @@ class Trolleys:
         self._rows = np.ascontiguousarray(track.rows, dtype=float)
         self.place(0.0)
 
-    def add(self, cg) -> int:
-        """A trolley for a body with reference centre of gravity cg [m]; returns the marker (Exudyn
-        MarkerBodyRigid) at its origin."""
+    def add(self, cg, translations: bool = True) -> int:
+        """A trolley for a body with reference centre of gravity cg [m] that holds some of the body's
+        translations (else rotations only: its origin is not needed and `place` leaves it); returns
+        the marker (Exudyn MarkerBodyRigid) at its origin."""
         self.refs = np.vstack([self.refs, np.asarray(cg, dtype=float)])
         self._yz = np.ascontiguousarray(self.refs[:, 1:])
         self._P, self._R = np.zeros((len(self.refs), 3)), np.zeros((len(self.refs), 3, 3))
         ground = self.mbs.AddObject(eii.ObjectGround(referencePosition=[float(c) for c in cg]))
         self.grounds.append(ground)
+        if translations:
+            self._placed.append(len(self.grounds) - 1)
         return self.mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
 
     def poses(self, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -69,6 +73,8 @@ class Trolleys:
     def place(self, t: float) -> None:
         """Move every trolley of the system to its pose at time t [s]."""
         P, R = self.poses(t)
-        for k, ground in enumerate(self.grounds):
-            self.mbs.SetObjectParameter(ground, "referencePosition", P[k])
-            self.mbs.SetObjectParameter(ground, "referenceRotation", R[k])
+        mbs, grounds = self.mbs, self.grounds
+        for k in self._placed:
+            mbs.SetObjectParameter(grounds[k], "referencePosition", P[k])
+        for k, ground in enumerate(grounds):
+            mbs.SetObjectParameter(ground, "referenceRotation", R[k])

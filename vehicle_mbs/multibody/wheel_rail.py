@@ -70,12 +70,14 @@ class ConicityContact:
         self.track = track
         self._rows = np.ascontiguousarray(track.rows, dtype=float)
         self._par[:3] = track.s0, track.ds, track.s_origin
+        self._key = None
         self.s_last = np.full(self.k, np.nan)  # each wheelset's distance along the track at the last call [m]
 
     def set_static_load(self, k: int, side: int, load: float) -> None:
         """Static penetration of wheel (k, side) [m] that carries `load` [N] at the reference position."""
         self.preload[k, side] = load / self.k_r
         self._ws[k, 8 + side] = self.preload[k, side]
+        self._key = None
 
     def kick_pose(self, k: int, y: float) -> tuple[float, float]:
         """Rise [m] and roll [rad] that keep both wheels of wheelset k shifted by y [m] on their
@@ -83,9 +85,16 @@ class ConicityContact:
         return 0.0, self.conicity * y / self.l0[k]
 
     def _call(self, q, qd):
+        # the last call's outputs stand when the state and the speed are the same (the recorder asks at
+        # the state of the solver's last force call): q, qd as lists, compared in C
+        key = (q if isinstance(q, list) else np.asarray(q, dtype=float).tolist(), qd if isinstance(qd, list) else np.asarray(qd, dtype=float).tolist(),
+               self.speed)
+        if key == self._key:
+            return
         self._par[4] = self.speed
         kernels.conicity_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, self._par, self._ws, self.s_last,
                                  self._Q, self._wheel)
+        self._key = key
 
     def evaluate(self, t, q, qd):
         """Per wheelset and wheel (k, 2): creepages xi, eta [-], normal force N [N], creep forces F_x,
