@@ -9,10 +9,10 @@ in the forced response of this run, the rms of the wheelset, frame and car body 
 within 1e-3 of a 0.5 ms reference, the frame lateral acceleration 1.2 % low, but the wheel loads
 7 % and the lateral wheel forces 4 % high: enough for hunting, stability and lateral ride, not for
 wheel forces (1 ms: 0.3 %). Goals: >= 10 x faster than real time (>= 5 x for the curve run); build +
-equilibrium + linearisation + eigenvalues < 0.5 s. Run times are medians of `repeat` runs; the detail gives the
-factor on the process's CPU time too (the machine is shared: wall time includes waiting for a core)
-and Newton iterations per step. `main()` returns rows (name, value, goal, detail) like
-benchmarks/run_all.py.
+equilibrium + linearisation + eigenvalues < 0.5 s. Each run's real-time factor is given on the
+process's CPU time and on wall time (the machine is shared: wall time includes waiting for a core),
+medians of `repeat` runs, with Newton iterations per step and the load average before and after.
+`main()` returns rows (name, value, goal, detail) like benchmarks/run_all.py.
 """
 
 from __future__ import annotations
@@ -59,23 +59,37 @@ def bench_linearisation(repeat: int = 5):
              f"type2 full physics, {len(model.labels)} coordinates, best of {repeat}")]
 
 
+def timed_run(model, duration: float, step: float = STEP):
+    """Run `model` for `duration` [s] at `step` [s]: (record, CPU time of the process [s], wall time
+    [s], Newton iterations per step)."""
+    cpu = time.process_time()
+    rec = simulate(model, duration, step, 200.0)
+    cpu = time.process_time() - cpu
+    it = model.mbs.sys["dynamicSolver"].it
+    return rec, cpu, rec.wall_time, it.newtonStepsCount / max(1, it.currentStepIndex)
+
+
+def factor_rows(name: str, duration: float, runs: list, goal: str, what: str, load: tuple) -> list:
+    """Rows of real-time factors on CPU and on wall time (medians of `runs`, timed_run's tuples)."""
+    cpu = statistics.median(r[1] for r in runs)
+    wall = statistics.median(r[2] for r in runs)
+    its = statistics.median(r[3] for r in runs)
+    status = ",".join(sorted({r[0].status for r in runs}))
+    detail = (f"{what}, {duration:.1f} s simulated, median of {len(runs)}: CPU {cpu:.2f} s, wall {wall:.2f} s, "
+              f"{its:.2f} Newton iterations per step, status {status}, load average {load[0]:.1f} -> {load[1]:.1f}")
+    return [(f"{name}, on the process's CPU time [-]", duration / cpu, goal, detail),
+            (f"{name}, on wall time [-]", duration / wall, goal, "the same runs (wall time includes waiting for a core)")]
+
+
 def bench_run(repeat: int = 3):
     sc = load_scenario(SCENARIO, ["track.irregularity=tbt3352", f"run.duration={DURATION}"])
-    wall, cpu = [], []
+    load, runs = os.getloadavg()[0], []
     for _ in range(repeat):
         model = kicked_model(sc, FULL, sc.run.speed)
         set_scenario_track(model, sc, DURATION)
-        start = time.process_time()
-        rec = simulate(model, DURATION, STEP, 200.0)
-        cpu.append(time.process_time() - start)
-        wall.append(rec.wall_time)
-        it = model.mbs.sys["dynamicSolver"].it
-    w, c = statistics.median(wall), statistics.median(cpu)
-    return [("3-D model: real-time factor, linear creep [-]", DURATION / w, ">= 10",
-             f"type2, configuration 3, 350 km/h, TB/T 3352, full physics, step {STEP * 1e3:g} ms, {DURATION:g} s simulated, "
-             f"wall {w:.2f} s (median of {repeat}; on CPU time {DURATION / c:.1f} x), "
-             f"{it.newtonStepsCount / max(1, it.currentStepIndex):.2f} Newton iterations per step, status {rec.status}, "
-             f"load {os.getloadavg()[0]:.1f}")]
+        runs.append(timed_run(model, DURATION))
+    return factor_rows("3-D model: real-time factor, linear creep", DURATION, runs, ">= 10",
+                       f"type2, configuration 3, 350 km/h, TB/T 3352, full physics, step {STEP * 1e3:g} ms", (load, os.getloadavg()[0]))
 
 
 #: the curve case of issue 15: 2 km at 200 km/h with a 3000 m curve, 150 mm cant, on TB/T 3352 irregularity
@@ -84,31 +98,27 @@ CURVE_SECTIONS = (Section("straight", 200.0), Section("transition", 200.0), Sect
                   Section("transition", 200.0), Section("straight", 400.0))
 
 
-def bench_curve(repeat: int = 2):
-    """Real-time factor of the 2 km curve run, with a straight run of the same length in the same
-    call as the baseline (ratio curve / straight), wall and CPU time (the machine is shared)."""
+def bench_curve(repeat: int = 3):
+    """Real-time factors of the 2 km curve run, and of the same run on straight track in the same
+    call as the baseline (ratio curve / straight on CPU time)."""
     sc = load_scenario(SCENARIO, ["track.irregularity=tbt3352"])
     design = from_sections(CURVE_SECTIONS)
     duration = design.length / CURVE_SPEED
-    out = {}
+    load, out = os.getloadavg()[0], {}
     for name, d in (("curve", design), ("straight", None)):
-        best = None
-        for _ in range(repeat):
+        out[name] = []
+        for _ in range(repeat if name == "curve" else 1):
             model = kicked_model(sc, FULL, CURVE_SPEED)
             set_design_track(model, d, from_scenario(sc), duration)
-            cpu = time.process_time()
-            rec = simulate(model, duration, STEP, 200.0)
-            cpu = time.process_time() - cpu
-            if best is None or rec.wall_time < best[0].wall_time:
-                best = (rec, cpu)
-        out[name] = best
-    rec, cpu = out["curve"]
-    base, base_cpu = out["straight"]
-    return [("3-D model: real-time factor, 2 km with a 3000 m curve at 200 km/h [-]", rec.real_time_factor, ">= 5",
-             f"type2, TB/T 3352, full physics, step {STEP * 1e3:g} ms, {duration:.1f} s simulated, wall {rec.wall_time:.2f} s, "
-             f"CPU {cpu:.2f} s (real-time factor on CPU time {duration / cpu:.2f}), best of {repeat}, status {rec.status}; "
-             f"the same run on straight track: wall {base.wall_time:.2f} s, CPU {base_cpu:.2f} s; ratio curve / straight "
-             f"{rec.wall_time / base.wall_time:.2f} (wall), {cpu / base_cpu:.2f} (CPU); load {os.getloadavg()[0]:.1f}")]
+            out[name].append(timed_run(model, duration))
+    base = out["straight"][0]
+    rows = factor_rows("3-D model: real-time factor, 2 km with a 3000 m curve at 200 km/h", duration, out["curve"], ">= 5",
+                       f"type2, 150 mm cant, TB/T 3352, full physics, step {STEP * 1e3:g} ms", (load, os.getloadavg()[0]))
+    cpu = statistics.median(r[1] for r in out["curve"])
+    name, value, goal, detail = rows[0]
+    rows[0] = (name, value, goal, detail + f"; the same run on straight track: CPU {base[1]:.2f} s, {base[3]:.2f} Newton iterations per "
+               f"step (curve / straight on CPU time {cpu / base[1]:.2f})")
+    return rows
 
 
 def main():
