@@ -316,22 +316,24 @@ def _track_rotation(h, r, Rt):
 
 
 @njit(cache=True)
-def trolley_poses(rows, s0, ds, s_origin, s, yz, P, R):
-    """Pose of each trolley k (module trolley) at its distance s (k) [m] with the lateral and vertical
-    offsets yz (k, 2) [m] of its body: origin P (k, 3) = O(s) + R_t(s) (0, y, z) [m] and rotation
-    R (k, 3, 3) = R_t(s). An empty table is the ideal straight track along x."""
+def trolley_poses(rows, s0, ds, s_origin, D, refs, P, R):
+    """Pose of each trolley k (module trolley) after the distance D [m] travelled, for a body with
+    reference centre of gravity refs[k] [m]: at its distance s = x - s_origin + D, origin P (k, 3) =
+    O(s) + R_t(s) (0, y, z) [m] and rotation R (k, 3, 3) = R_t(s). An empty table is the ideal
+    straight track along x."""
     O = np.empty(3)
-    for k in range(s.shape[0]):
+    for k in range(refs.shape[0]):
+        s = refs[k, 0] - s_origin + D
         if rows.shape[1] < 2:
-            O[0], O[1], O[2] = s[k] + s_origin, 0.0, 0.0
+            O[0], O[1], O[2] = s + s_origin, 0.0, 0.0
             for i in range(3):
                 for j in range(3):
                     R[k, i, j] = 1.0 if i == j else 0.0
         else:
-            h, r, _ = _track_sample(rows, s0, ds, s[k], O)
+            h, r, _ = _track_sample(rows, s0, ds, s, O)
             _track_rotation(h, r, R[k])
         for i in range(3):
-            P[k, i] = O[i] + R[k, i, 1] * yz[k, 0] + R[k, i, 2] * yz[k, 1]
+            P[k, i] = O[i] + R[k, i, 1] * refs[k, 1] + R[k, i, 2] * refs[k, 2]
 
 
 @njit(cache=True)

@@ -38,7 +38,7 @@ class Trolleys:
         self.mbs, self.speed, self.motion = mbs, float(speed), motion
         self.track = ideal()
         self._rows = np.zeros((6, 0))
-        self.refs, self._yz = np.zeros((0, 3)), np.zeros((0, 2))
+        self.refs = np.zeros((0, 3))
         self.grounds: list[int] = []
         self._placed: list[int] = []  # the trolleys whose origin matters (they hold translations)
         self._P, self._R = np.zeros((0, 3)), np.zeros((0, 3, 3))
@@ -54,7 +54,6 @@ class Trolleys:
         translations (else rotations only: its origin is not needed and `place` leaves it); returns
         the marker (Exudyn MarkerBodyRigid) at its origin."""
         self.refs = np.vstack([self.refs, np.asarray(cg, dtype=float)])
-        self._yz = np.ascontiguousarray(self.refs[:, 1:])
         self._P, self._R = np.zeros((len(self.refs), 3)), np.zeros((len(self.refs), 3, 3))
         ground = self.mbs.AddObject(eii.ObjectGround(referencePosition=[float(c) for c in cg]))
         self.grounds.append(ground)
@@ -66,8 +65,7 @@ class Trolleys:
         """Origins (k, 3) [m] and rotations (k, 3, 3) of the k trolleys at time t [s]."""
         tr = self.track
         D = self.speed * t if self.motion is None else self.motion.distance(t)
-        s = self.refs[:, 0] - tr.s_origin + D
-        kernels.trolley_poses(self._rows, tr.s0, tr.ds, tr.s_origin, s, self._yz, self._P, self._R)
+        kernels.trolley_poses(self._rows, tr.s0, tr.ds, tr.s_origin, D, self.refs, self._P, self._R)
         return self._P, self._R
 
     def place(self, t: float) -> None:
