@@ -108,12 +108,12 @@ class AxialElements:
             self._key = (q, qd)
         return self._force, self._mass
 
-    # -- Exudyn user functions ----------------------------------------------------------------------
+    # -- Exudyn user functions (Exudyn copies the returned arrays into its own) -----------------------
     def force(self, mbs, t, itemNumber, q, qd):
-        return self.evaluate(q, qd)[0].copy()
+        return self.evaluate(q, qd)[0]
 
     def mass(self, mbs, t, itemNumber, q, qd):
-        return self.evaluate(q, qd)[1].copy()
+        return self.evaluate(q, qd)[1]
 
     def element_outputs(self, q, qd):
         """Per element: elongation delta [m] and its rate [m/s] (arrays over elements)."""

@@ -113,4 +113,4 @@ class ConicityContact:
         if self.motion is not None:
             self.speed = self.motion(t)
         self._call(q, qd)
-        return self._Q.copy()
+        return self._Q  # Exudyn copies it into its own vector
