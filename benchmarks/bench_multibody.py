@@ -27,13 +27,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vehicle_mbs.mbs.linearize import eigen  # noqa: E402
-from vehicle_mbs.multibody.builder import FULL, build  # noqa: E402
-from vehicle_mbs.multibody.crosscheck import description_of  # noqa: E402
+from vehicle_mbs.multibody.builder import FULL, STROKE_MASS, build  # noqa: E402
+from vehicle_mbs.multibody.crosscheck import build_scenario, description_of  # noqa: E402
 from vehicle_mbs.multibody.linearize import equilibrium, linearize, split  # noqa: E402
 from vehicle_mbs.multibody.simulate import set_design_track, set_scenario_track, simulate  # noqa: E402
 from vehicle_mbs.track import from_scenario  # noqa: E402
 from vehicle_mbs.track.design import Section, from_sections  # noqa: E402
-from vehicle_mbs.analysis.multibody_growth import kicked_model  # noqa: E402
 from vehicle_mbs.scenario import load_scenario  # noqa: E402
 
 SCENARIO = str(ROOT / "scenarios" / "paper_350kmh.toml")
@@ -85,7 +84,7 @@ def bench_run(repeat: int = 3):
     sc = load_scenario(SCENARIO, ["track.irregularity=tbt3352", f"run.duration={DURATION}"])
     load, runs = os.getloadavg()[0], []
     for _ in range(repeat):
-        model = kicked_model(sc, FULL, sc.run.speed)
+        model = build_scenario(sc, FULL, sc.run.speed, stroke_mass=STROKE_MASS)
         set_scenario_track(model, sc, DURATION)
         runs.append(timed_run(model, DURATION))
     return factor_rows("3-D model: real-time factor, linear creep", DURATION, runs, ">= 10",
@@ -108,7 +107,7 @@ def bench_curve(repeat: int = 3):
     for name, d in (("curve", design), ("straight", None)):
         out[name] = []
         for _ in range(repeat if name == "curve" else 1):
-            model = kicked_model(sc, FULL, CURVE_SPEED)
+            model = build_scenario(sc, FULL, CURVE_SPEED, stroke_mass=STROKE_MASS)
             set_design_track(model, d, from_scenario(sc), duration)
             out[name].append(timed_run(model, duration))
     base = out["straight"][0]
