@@ -87,8 +87,7 @@ class ConicityContact:
     def _call(self, q, qd):
         # the last call's outputs stand when the state and the speed are the same (the recorder asks at
         # the state of the solver's last force call): q, qd as lists, compared in C
-        key = (q if isinstance(q, list) else np.asarray(q, dtype=float).tolist(), qd if isinstance(qd, list) else np.asarray(qd, dtype=float).tolist(),
-               self.speed)
+        key = (_as_list(q), _as_list(qd), self.speed)
         if key == self._key:
             return
         self._par[4] = self.speed
@@ -114,3 +113,8 @@ class ConicityContact:
             self.speed = self.motion(t)
         self._call(q, qd)
         return self._Q  # Exudyn copies it into its own vector
+
+
+def _as_list(x) -> list:
+    """x (a list from Exudyn, or an array) as a list of floats."""
+    return x if isinstance(x, list) else np.asarray(x, dtype=float).tolist()
