@@ -111,6 +111,8 @@ SCHEMA: dict[str, dict[str, Spec]] = {
                          "'transition' (clothoid, linear cant ramp) or 'curve' with length, and for a curve radius, direction, cant; none = straight"),
         "design": Spec("str", "", help="design file (distance, curvature, cant; CSV or TOML, vehicle_mbs/track/design.py) instead of track.sections; "
                        "a relative path is relative to the scenario file"),
+        "cant_deficiency": Spec("quantity", math.inf, "m", help="cant deficiency I of every curve of track.sections at run.speed: each curve's "
+                                "cant becomes e = s V^2 / (g R) - I (s = 1.5 m, the rail spacing; negative I = cant excess); inf = the sections' own cant"),
     },
     "run": {
         "speed": Spec("quantity", 350 / 3.6, "m/s", 0.0, 300.0, strict_min=True, help="running speed V"),
@@ -384,6 +386,9 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
     if track.f_min >= track.f_max:
         raise ScenarioError(f"{track.f_min:g} Hz is not allowed; allowed: below track.f_max ({track.f_max:g} Hz)", source, "track.f_min")
     sections = _check_files(sections, source, from_set, folder)
+    if math.isfinite(track.cant_deficiency):
+        where = "--set" if ("track", "cant_deficiency") in from_set else source
+        sections["track"] = _with_cant_deficiency(sections["track"], run.speed, params.params.g, where)
     return Scenario(
         title=str(data.get("title", "")),
         vehicle=params,
@@ -395,6 +400,35 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
         yaw_damper_keys=tuple(data.get("yaw_damper", {})),
         **sections,
     )
+
+
+def _with_cant_deficiency(track, speed: float, g: float, source: str):
+    """`track` with each curve's cant set to e = s V^2 / (g R) - I for the cant deficiency
+    I = track.cant_deficiency [m] at `speed` [m/s] (s = RAIL_SPACING [m], g [m/s^2]); the
+    transitions ramp to it as before."""
+    import dataclasses
+
+    from .multibody.track import RAIL_SPACING
+    from .track.design import MAX_CANT
+
+    key, I = "track.cant_deficiency", track.cant_deficiency
+    if track.design:
+        raise ScenarioError(f"{I * 1e3:g} mm is not allowed with track.design; allowed: track.sections (set the cant in the design file)",
+                            source, key)
+    if not any(sec.kind == "curve" for sec in track.sections):
+        raise ScenarioError(f"{I * 1e3:g} mm needs a curve; allowed: track.sections with at least one kind = 'curve'", source, key)
+    out = []
+    for sec in track.sections:
+        if sec.kind == "curve":
+            balanced = RAIL_SPACING * speed ** 2 / (g * sec.radius)
+            cant = balanced - I
+            if not 0.0 <= cant <= MAX_CANT:
+                raise ScenarioError(f"{I * 1e3:g} mm gives a cant of {cant * 1e3:.1f} mm in the {sec.radius:g} m curve at {speed * 3.6:g} km/h; "
+                                    f"allowed there: {(balanced - MAX_CANT) * 1e3:.1f} ... {balanced * 1e3:.1f} mm "
+                                    f"(cant 0 ... {MAX_CANT * 1e3:g} mm)", source, key)
+            sec = dataclasses.replace(sec, cant=cant)
+        out.append(sec)
+    return dataclasses.replace(track, sections=tuple(out))
 
 
 def _vehicle_file(value, parameters: dict, yaw_damper_given: dict, yaw_damper, vehicle_sources: dict, source: str, folder):

@@ -83,6 +83,8 @@ SCENARIO_FILES = {
                             b'radius = "-5 m"\ndirection = "left"\ncant = "150 mm"\n',
     "sections_cant.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "curve"\nlength = "400 m"\n'
                           b'radius = "3000 m"\ndirection = "left"\ncant = "500 mm"\n',
+    "cant_deficiency_range.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ncant_deficiency = "500 mm"\n[[track.sections]]\n'
+                                  b'kind = "curve"\nlength = "400 m"\nradius = "3000 m"\ndirection = "left"\ncant = "0 mm"\n',
     "sections_unit.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "straight"\nlength = 100\n',
     "sections_lateral.toml": b'format = 1\n[[track.sections]]\nkind = "straight"\nlength = "100 m"\n',
     "design_missing.toml": b'format = 1\n[run]\nmodel = "multibody"\n[track]\ndesign = "nowhere.csv"\n',
@@ -196,7 +198,8 @@ def _scenario_cases():
     rows += [("curving", "sections_kind.toml", "track.sections[0].kind"), ("run", "sections_radius.toml", "track.sections[0].radius"),
              ("info", "sections_cant.toml", "500 mm"), ("modes", "sections_unit.toml", "has no unit"),
              ("run", "sections_lateral.toml", "run.model"), ("curving", "design_missing.toml", "nowhere.csv"),
-             ("run", "design_header.toml", "header"), ("info", "design_order.toml", "non-decreasing")]
+             ("run", "design_header.toml", "header"), ("info", "design_order.toml", "non-decreasing"),
+             ("run", "cant_deficiency_range.toml", "track.cant_deficiency")]
     out = []
     for command, name, fragment in rows:
         extra = ["-o", "{out}/good.h5"] if command in ("run", "optimise") else CURVE if command == "curving" else []
@@ -253,6 +256,8 @@ _SET_CASES = [
     ("conicity", "wheel_rail.gauge=1435", "wheel_rail.gauge"),
     ("crosscheck", "vehicle.file=no/such_vehicle.toml", "no/such_vehicle.toml"),
     ("critical-speed", "vehicle.file=", "vehicle.file"),
+    ("run", "track.cant_deficiency=60 mm", "track.cant_deficiency"),
+    ("sweep", "track.cant_deficiency=60", "track.cant_deficiency"),
 ]
 
 

@@ -156,3 +156,23 @@ def test_dask_scheduler_gives_the_local_numbers(sweep, tmp_path):
     remote = xr.load_dataset(tmp_path / "d.nc", engine="h5netcdf")
     for name in ("y_over_q_2m_max", "sum_y_2m_max", "wheel_unloading_max", "Q_section"):
         np.testing.assert_array_equal(remote[name].values, local[name].values)
+
+
+def test_cant_deficiency_is_an_axis_and_each_run_gets_its_cant():
+    """track.cant_deficiency as an axis (curve_r3000): SI values in m; each grid point's curve has the cant
+    1.5 V^2 / (g R) - I of its speed; a value that needs a cant outside 0..300 mm is refused, naming the key."""
+    from vehicle_mbs.acceptance_sweep import check_runs, grid
+    from vehicle_mbs.scenario import load_scenario
+
+    ax = parse_axes(["run.speed=200 km/h,250 km/h", "track.cant_deficiency=0 mm,90 mm"], "curve_r3000", [])
+    assert ax[1].dim == "cant_deficiency" and ax[1].unit == "m" and ax[1].values == pytest.approx((0.0, 0.09))
+    for _, overrides in grid(ax):
+        sc = load_scenario("curve_r3000", overrides, command_line=True)
+        V, I = sc.run.speed, sc.track.cant_deficiency
+        curve = sc.track.sections[-1]
+        assert curve.cant == pytest.approx(1.5 * V ** 2 / (9.81 * curve.radius) - I, abs=1e-12)
+    assert check_runs("curve_r3000", [], ax) == 4
+    # 200 mm is fine at the scenario's 250 km/h (cant 46 mm), not at 200 km/h (-43 mm): found when the grid is checked
+    bad = parse_axes(["run.speed=200 km/h,250 km/h", "track.cant_deficiency=0 mm,200 mm"], "curve_r3000", [])
+    with pytest.raises(ScenarioError, match=r"track\.cant_deficiency.*-42\.7 mm.*at 200 km/h; allowed there"):
+        check_runs("curve_r3000", [], bad)

@@ -46,3 +46,33 @@ def test_curving_command_json_and_speed_sweep_plot(tmp_path, capsys):
     assert (tmp_path / "sweep.png").stat().st_size > 10_000
     sum_y = [sum(w["sum_Y_kN"] for w in s["wheelsets"]) for s in out["speed_sweep"]]
     assert sum_y[0] < 0 < sum_y[1]  # the rails push the vehicle outwards below the balance speed, inwards above it
+
+
+def test_run_trace_gives_cant_deficiency_and_track_plane_accelerations(tmp_path, capsys):
+    """A curve whose cant comes from track.cant_deficiency: the trace's cant_deficiency is the one asked
+    for; the car body floor's accelerations in the design track plane are the closed forms
+    a_q = g cos(phi) I / s and a_n = (V^2/R) sin(phi) + g cos(phi) - g (s = 1.5 m; validation/curving.md)."""
+    import xarray as xr
+
+    V, R, I = 150 / 3.6, 1500.0, 0.060
+    scenario = tmp_path / "curve.toml"
+    scenario.write_text('format = 1\n[run]\nmodel = "multibody"\nspeed = "150 km/h"\nduration = "12 s"\n'
+                        '[track]\ncant_deficiency = "60 mm"\n'
+                        '[[track.sections]]\nkind = "straight"\nlength = "10 m"\n'
+                        '[[track.sections]]\nkind = "transition"\nlength = "80 m"\n'
+                        '[[track.sections]]\nkind = "curve"\nlength = "600 m"\nradius = "1500 m"\ndirection = "left"\ncant = "0 mm"\n')
+    out = tmp_path / "curve.h5"
+    assert main(["run", str(scenario), "--no-progress", "--json", "--plot", "none", "-o", str(out)]) == 0
+    assert "no excitation" not in capsys.readouterr().err
+    ds = xr.load_dataset(out, engine="h5netcdf")
+    e = 1.5 * V ** 2 / (9.81 * R) - I
+    last = ds.time.values >= ds.time.values[-1] - 4.0  # two periods of the car body's sway (0.5 Hz)
+    assert ds.track_cant.values[last] == pytest.approx(e, abs=1e-9)
+    assert ds.cant_deficiency.values[last] == pytest.approx(I, abs=1e-4)
+    assert ds.cant_deficiency.attrs["units"] == "m" and ds.track_curvature.values[last] == pytest.approx(1 / R)
+    phi = math.atan(e / 1.5)
+    a_q = float(ds.carbody_acc_front.values[last].mean())
+    assert a_q == pytest.approx(9.81 * math.cos(phi) * I / 1.5, abs=0.01)
+    a_n = float(ds.carbody_acc_vertical.values[last].mean())
+    assert a_n == pytest.approx(V ** 2 / R * math.sin(phi) + 9.81 * math.cos(phi) - 9.81, abs=0.01)
+    assert abs(a_n) > 0.03  # the normal part is really there (0.060 m/s^2 here)

@@ -14,7 +14,7 @@ from vehicle_mbs.analysis import (
     sperling_spectral,
     sperling_time_domain,
 )
-from vehicle_mbs.analysis.stability_criteria import consecutive_peak_cycles, sliding_rms
+from vehicle_mbs.analysis.stability_criteria import consecutive_peak_cycles, hunting_frequency_from_spectrum, sliding_rms
 
 pytestmark = pytest.mark.unit
 
@@ -217,3 +217,15 @@ def test_hunting_non_uniform_time_grid():
     t = np.sort(np.concatenate(([0.0, 10.0], rng.uniform(0, 10, 4000))))
     r = analyse_hunting(t, damped(t, 5e-3, -0.3, 2.5))
     assert r.sigma == pytest.approx(-0.3, rel=0.01) and r.frequency == pytest.approx(2.5, rel=0.005)
+
+
+def test_spectrum_peak_stays_in_its_range_when_the_spectrum_falls_through_its_lower_edge():
+    """A frame acceleration in a curve: a slow quasi-static rise (0.08 Hz) dwarfs a small 6 Hz line. The
+    largest line within 0.5-20 Hz is the range's first bin, not a peak: no interpolation outside the
+    range (it gave -2.3 Hz and a band-pass error on a curve run). The 6 Hz line is found once it dominates."""
+    fs = 200.0
+    t = np.arange(0, 20, 1 / fs)
+    a = 0.3 * (1 - np.cos(2 * np.pi * 0.08 * t)) + 1e-3 * np.sin(2 * np.pi * 6.0 * t)
+    f = hunting_frequency_from_spectrum(a, fs)
+    assert 0.5 <= f <= 20.0
+    assert hunting_frequency_from_spectrum(0.05 * np.sin(2 * np.pi * 6.0 * t) + a, fs) == pytest.approx(6.0, abs=0.1)

@@ -64,8 +64,8 @@ def bandpass(a, fs: float, lo: float, hi: float, order_per_edge: int = 2):
 
 
 def hunting_frequency_from_spectrum(a, fs: float, f_range=(0.5, 20.0)) -> float:
-    """Frequency [Hz] of the largest peak of the Welch spectrum of `a` within `f_range` (parabolic
-    interpolation between bins)."""
+    """Frequency [Hz] of the largest line of the Welch spectrum of `a` within `f_range` (parabolic
+    interpolation between bins where that line is a local peak; the result stays within the range)."""
     from scipy.signal import welch
 
     a = np.asarray(a, dtype=float)
@@ -77,11 +77,11 @@ def hunting_frequency_from_spectrum(a, fs: float, f_range=(0.5, 20.0)) -> float:
     if idx.size == 0:
         raise ValueError(f"no spectral line within {f_range} Hz")
     k = idx[np.argmax(p[idx])]
-    if 0 < k < f.size - 1 and p[k - 1] > 0 and p[k + 1] > 0:
+    if 0 < k < f.size - 1 and p[k - 1] > 0 and p[k + 1] > 0 and p[k] >= max(p[k - 1], p[k + 1]):
         y0, y1, y2 = np.log(p[k - 1 : k + 2])
         den = y0 - 2 * y1 + y2
-        if den < 0:
-            return float(f[k] + 0.5 * (y0 - y2) / den * (f[1] - f[0]))
+        if den < 0:  # a local peak: its vertex lies within half a bin of f[k]
+            return float(np.clip(f[k] + 0.5 * (y0 - y2) / den * (f[1] - f[0]), lo, hi))
     return float(f[k])
 
 

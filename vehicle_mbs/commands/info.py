@@ -9,17 +9,21 @@ def add_arguments(parser):
 
 
 def excitation(scenario) -> str:
-    """The track excitation of a time-domain run in words; 'none' if there is neither an
-    irregularity nor an initial kick (such a run stays at rest)."""
+    """The track excitation of a time-domain run in words; 'none' if there is neither a design
+    track (curves), an irregularity nor an initial kick (such a run stays at rest)."""
     tr = scenario.track
     parts = []
+    if tr.design:
+        parts.append(f"design track {tr.design}")
+    elif any(sec.kind != "straight" for sec in tr.sections):
+        parts.append(f"design track of {len(tr.sections)} sections")
     if tr.irregularity == "sinusoid" and tr.amplitude > 0:
         parts.append(f"sinusoid {tr.amplitude * 1e3:g} mm, {tr.wavelength:g} m")
     elif tr.irregularity == "file":
         parts.append(f"measured irregularity {tr.file}")
     elif tr.irregularity not in ("none", "sinusoid"):
         parts.append(f"{tr.irregularity} spectrum, seed {tr.seed}, {tr.f_min:g}-{tr.f_max:g} Hz")
-    if tr.kick > 0:
+    if tr.kick != 0:
         parts.append(f"kick {tr.kick * 1e3:g} mm")
     return ", ".join(parts) or "none"
 

@@ -1,13 +1,16 @@
 """Derived outputs of a 3-D run (the trace's signals), from the recorded coordinates, rates and
 accelerations; SI units. The names follow the lateral model's trace where the quantity is the same.
 
+Accelerations are given in the design track plane (`_in_track_plane`): along the design heading,
+across it in the plane of the rails tilted by the design cant, and normal to that plane, as an
+accelerometer levelled with the rail plane reads them, less g on the normal. On straight level
+track that is a_x, a_y, a_z without gravity; in a curve the lateral ones are the uncompensated
+acceleration (V^2/R) cos(phi) - g sin(phi) plus the dynamics.
+
 - carbody_acc_front / rear [m/s^2]: lateral acceleration of the car body floor (height `floor`
   above top of rail) above the front / rear frame's centre; carbody_acc_longitudinal / _vertical
-  [m/s^2] (floor: front, rear): the other two components at the same points (EN 12299 ride
-  comfort), along the design track and vertical (global z: a cant is not turned out), without gravity;
-- frame_acc [m/s^2] (bogie): lateral acceleration of each frame's centre of gravity
-  (both horizontal, across the design track: along y on straight track, normal to the design
-  heading on a curve, where they include the centripetal V^2/R);
+  [m/s^2] (floor: front, rear): the other two components at the same points (EN 12299 ride comfort);
+- frame_acc [m/s^2] (bogie): lateral acceleration of each frame's centre of gravity;
   frame_acc_above_wheelset [m/s^2] (wheelset): the same at the frame point above each wheelset's
   centre (at the frame's height; the frame is the one nearest in x), EN 14363 stability;
 - wheelset_y_rel [m] (wheelset): lateral displacement relative to the track centre line;
@@ -17,7 +20,10 @@ accelerations; SI units. The names follow the lateral model's trace where the qu
 - axle_lateral_force [N] (axle: 1, 2, ...): the sum of Y over the axle (the track shift force SumY);
 - yaw_damper_stroke [m] (yawdamper): elongation, frame point minus car body point along the axis;
   yaw_damper_force [N]: the series spring force (tension positive; not for the pure-damping model);
-- track_alignment, track_cross_level, track_gauge [m]: the track input at the leading wheelset.
+- track_alignment, track_cross_level, track_gauge [m]: the track input at the leading wheelset;
+- track_curvature [1/m], track_cant [m], cant_deficiency [m] (design track only): the design at the
+  leading wheelset, and its cant deficiency at the wheelset's speed (RAIL_SPACING V^2 |kappa| / g
+  minus the outer rail's cant; negative: cant excess).
 """
 
 from __future__ import annotations
@@ -55,6 +61,10 @@ def spec(model) -> tuple[dict, dict]:
         out["track_alignment"] = ((), "m", "lateral alignment of the track at the leading wheelset")
         out["track_cross_level"] = ((), "m", "cross level of the track at the leading wheelset")
         out["track_gauge"] = ((), "m", "gauge deviation of the track at the leading wheelset")
+        if model.contact is not None and model.contact.track.design is not None:
+            out["track_curvature"] = ((), "1/m", "design curvature at the leading wheelset (positive to the left)")
+            out["track_cant"] = ((), "m", "design cant at the leading wheelset (positive: the right rail higher)")
+            out["cant_deficiency"] = ((), "m", "cant deficiency at the leading wheelset at its speed (negative: cant excess)")
     if dampers:
         out["yaw_damper_stroke"] = (("yawdamper",), "m", "yaw damper stroke, frame point minus car body point (along its axis)")
         if all(e.params["model"] != "pure-damping" for e in d.elements if e.kind == "yaw_damper"):
@@ -65,14 +75,22 @@ def spec(model) -> tuple[dict, dict]:
     return out, {k: v for k, v in dims.items() if v}
 
 
-def _lateral(model, points, a) -> np.ndarray:
-    """The horizontal component of accelerations a (n, 3) [m/s^2] across the design track at the
-    ground points (n, 3) [m]: a_y on straight track, on a curve the normal to the design heading."""
+def _in_track_plane(model, points, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(along, across, normal) [m/s^2] of accelerations a (n, 3) at the ground points (n, 3) [m] as an
+    accelerometer levelled with the design's rail plane reads them, less g along the normal: the
+    specific force a + g e_z in the frame of the design heading and cant (without irregularities),
+    minus g on the plane's normal. Straight level track: a_x, a_y, a_z. In a steady curve of radius R
+    with cant angle phi: across = (V^2/R) cos(phi) - g sin(phi), the uncompensated acceleration."""
     track = model.contact.track if model.contact is not None else None
     if track is None or track.design is None:
-        return a[:, 1]
-    h = track.design_heading(track.distance(points))
-    return -np.sin(h) * a[:, 0] + np.cos(h) * a[:, 1]
+        return a[:, 0], a[:, 1], a[:, 2]
+    g = model.state["g"]
+    s = track.distance(points)
+    h, phi = track.design_heading(s), track.design_roll(s)
+    fz = a[:, 2] + g
+    along = np.cos(h) * a[:, 0] + np.sin(h) * a[:, 1]
+    side = -np.sin(h) * a[:, 0] + np.cos(h) * a[:, 1]
+    return along, np.cos(phi) * side + np.sin(phi) * fz, -np.sin(phi) * side + np.cos(phi) * fz - g
 
 
 def compute(model, record, rows: slice, floor: float) -> dict:
@@ -88,19 +106,19 @@ def compute(model, record, rows: slice, floor: float) -> dict:
     if "carbody_acc_front" in names:
         car = next(b for b in d.bodies if b.role == "carbody")
         xs = sorted((bodies[f].cg[0] for f in frames), reverse=True)
-        pa = [point_acceleration(ix, car, (x, 0.0, floor), q, qd, qdd) for x in (xs[0], xs[-1])]
-        out["carbody_acc_front"], out["carbody_acc_rear"] = (_lateral(model, p, a) for p, a in pa)
-        out["carbody_acc_longitudinal"] = np.stack([_longitudinal(model, p, a) for p, a in pa], axis=1)
-        out["carbody_acc_vertical"] = np.stack([a[:, 2] for _, a in pa], axis=1)
+        front, rear = (_in_track_plane(model, *point_acceleration(ix, car, (x, 0.0, floor), q, qd, qdd)) for x in (xs[0], xs[-1]))
+        out["carbody_acc_front"], out["carbody_acc_rear"] = front[1], rear[1]
+        out["carbody_acc_longitudinal"] = np.stack([front[0], rear[0]], axis=1)
+        out["carbody_acc_vertical"] = np.stack([front[2], rear[2]], axis=1)
     if frames:
-        out["frame_acc"] = np.stack([_lateral(model, np.asarray(bodies[f].cg) + q[:, [ix[f"{f}.{c}"] for c in "xyz"]],
-                                              qdd[:, [ix[f"{f}.{c}"] for c in "xyz"]]) for f in frames], axis=1)
+        out["frame_acc"] = np.stack([_in_track_plane(model, np.asarray(bodies[f].cg) + q[:, [ix[f"{f}.{c}"] for c in "xyz"]],
+                                                     qdd[:, [ix[f"{f}.{c}"] for c in "xyz"]])[1] for f in frames], axis=1)
     if "frame_acc_above_wheelset" in names:
         above = []
         for w in d.wheelsets:
             x = bodies[w.body].cg[0]
             frame = bodies[min(frames, key=lambda f: abs(bodies[f].cg[0] - x))]
-            above.append(_lateral(model, *point_acceleration(ix, frame, (x, frame.cg[1], frame.cg[2]), q, qd, qdd)))
+            above.append(_in_track_plane(model, *point_acceleration(ix, frame, (x, frame.cg[1], frame.cg[2]), q, qd, qdd))[1])
         out["frame_acc_above_wheelset"] = np.stack(above, axis=1)
     contact = model.contact
     if contact is not None and d.wheelsets:
@@ -115,6 +133,10 @@ def compute(model, record, rows: slice, floor: float) -> dict:
             s = contact.track.distance(np.asarray(bodies[lead].cg) + q[:, [ix[f"{lead}.{c}"] for c in "xyz"]])
         for component in ("alignment", "cross_level", "gauge"):
             out[f"track_{component}"] = contact.track.at(s, component)
+        if contact.track.design is not None:
+            speed = np.hypot(qd[:, ix[f"{lead}.x"]], qd[:, ix[f"{lead}.y"]])
+            out.update(track_curvature=contact.track.design_curvature(s), track_cant=contact.track.design_cant(s),
+                       cant_deficiency=contact.track.cant_deficiency(s, speed, model.state["g"]))
     if "yaw_damper_stroke" in names:
         axial = model.axial
         which = [i for i, sp in enumerate(axial.specs) if sp.kind == "yaw_damper"]
@@ -145,16 +167,6 @@ def point_acceleration(index: dict, body, point, q, qd, qdd) -> tuple[np.ndarray
     alpha = np.einsum("kij,kj->ki", st.G, qdd[:, cols[3:]]) + st.alpha_conv
     r = np.einsum("kij,j->ki", st.R, np.subtract(point, body.cg))
     return np.asarray(body.cg) + q[:, cols[:3]] + r, qdd[:, cols[:3]] + np.cross(alpha, r) + np.cross(st.omega, np.cross(st.omega, r))
-
-
-def _longitudinal(model, points, a) -> np.ndarray:
-    """The horizontal component of accelerations a (n, 3) [m/s^2] along the design track at the
-    ground points (n, 3) [m]: a_x on straight track, on a curve along the design heading."""
-    track = model.contact.track if model.contact is not None else None
-    if track is None or track.design is None:
-        return a[:, 0]
-    h = track.design_heading(track.distance(points))
-    return np.cos(h) * a[:, 0] + np.sin(h) * a[:, 1]
 
 
 def static_wheel_loads(model) -> np.ndarray:

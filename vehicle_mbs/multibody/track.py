@@ -54,6 +54,26 @@ class TrackTable:
         """Heading [rad] of the design (vehicle_mbs.track.design.Design; 0 without) at distances s [m]."""
         return np.zeros(np.shape(s)) if self.design is None else self.design.heading_at(s)
 
+    def design_curvature(self, s) -> np.ndarray:
+        """Curvature [1/m] of the design (positive to the left; 0 without) at distances s [m]."""
+        return np.zeros(np.shape(s)) if self.design is None else self.design.curvature_at(s)
+
+    def design_cant(self, s) -> np.ndarray:
+        """Signed cant [m] of the design (positive: the right rail higher; 0 without) at distances s [m]."""
+        return np.zeros(np.shape(s)) if self.design is None else self.design.cant_at(s)
+
+    def design_roll(self, s) -> np.ndarray:
+        """Roll [rad] of the design's rail plane (cant only, left rail up positive) at distances s [m]."""
+        return -np.arctan(self.design_cant(s) / RAIL_SPACING)
+
+    def cant_deficiency(self, s, speed, g: float) -> np.ndarray:
+        """Cant deficiency I [m] at distances s [m] and speeds V [m/s] with gravity g [m/s^2]: the cant
+        that would balance the curve, RAIL_SPACING V^2 |kappa| / g, minus the cant on the outer rail;
+        negative: cant excess; 0 on straight, level track."""
+        kappa, e = self.design_curvature(s), self.design_cant(s)
+        side = np.where(kappa != 0.0, np.sign(kappa), np.sign(e))
+        return side * (RAIL_SPACING * np.asarray(speed) ** 2 * kappa / g - e)
+
     def distance(self, points) -> np.ndarray:
         """Distance s [m] along the centre line of each ground point (n, 2 or 3) [m] (the projection of
         kernels.track_frame, each from the previous one)."""
