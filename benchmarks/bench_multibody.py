@@ -8,7 +8,10 @@ kicked-run hunting eigenvalue within 2.1e-3 of the linearisation (5.2e-4 at 2 ms
 in the forced response of this run, the rms of the wheelset, frame and car body lateral motions
 within 1e-3 of a 0.5 ms reference, the frame lateral acceleration 1.2 % low, but the wheel loads
 7 % and the lateral wheel forces 4 % high: enough for hunting, stability and lateral ride, not for
-wheel forces (1 ms: 0.3 %). Goals: >= 10 x faster than real time (>= 5 x for the curve run); build +
+wheel forces (1 ms: 0.3 %). The straight run is also timed at 5 ms (200 Hz samples exactly, 20 % fewer
+steps): eigenvalue within 3.2e-3, lateral motions within 1.2e-3, frame lateral acceleration 1.8 %
+low, car body lateral acceleration within 4.9e-4, wheel loads 11 % and lateral wheel forces 6 % high
+(docs/performance.md, "Step"). Goals: >= 10 x faster than real time (>= 5 x for the curve run); build +
 equilibrium + linearisation + eigenvalues < 0.5 s. Each run's real-time factor is given on the
 process's CPU time and on wall time (the machine is shared: wall time includes waiting for a core),
 medians of `repeat` runs, with Newton iterations per step and the load average before and after.
@@ -38,6 +41,8 @@ from vehicle_mbs.scenario import load_scenario  # noqa: E402
 SCENARIO = str(ROOT / "scenarios" / "paper_350kmh.toml")
 DURATION = 20.0
 STEP = 4e-3
+#: the coarser step the convergence study also allows for hunting and lateral ride (module docstring)
+STEP_COARSE = 5e-3
 
 
 def bench_linearisation(repeat: int = 5):
@@ -80,15 +85,15 @@ def factor_rows(name: str, duration: float, runs: list, goal: str, what: str, lo
             (f"{name}, on wall time [-]", duration / wall, goal, "the same runs (wall time includes waiting for a core)")]
 
 
-def bench_run(repeat: int = 3):
+def bench_run(repeat: int = 3, step: float = STEP):
     sc = load_scenario(SCENARIO, ["track.irregularity=tbt3352", f"run.duration={DURATION}"])
     load, runs = os.getloadavg()[0], []
     for _ in range(repeat):
         model = build_scenario(sc, FULL, sc.run.speed, stroke_mass=STROKE_MASS)
         set_scenario_track(model, sc, DURATION)
-        runs.append(timed_run(model, DURATION))
-    return factor_rows("3-D model: real-time factor, linear creep", DURATION, runs, ">= 10",
-                       f"type2, configuration 3, 350 km/h, TB/T 3352, full physics, step {STEP * 1e3:g} ms", (load, os.getloadavg()[0]))
+        runs.append(timed_run(model, DURATION, step))
+    return factor_rows(f"3-D model: real-time factor, linear creep, step {step * 1e3:g} ms", DURATION, runs, ">= 10",
+                       f"type2, configuration 3, 350 km/h, TB/T 3352, full physics, step {step * 1e3:g} ms", (load, os.getloadavg()[0]))
 
 
 #: the curve case of issue 15: 2 km at 200 km/h with a 3000 m curve, 150 mm cant, on TB/T 3352 irregularity
@@ -121,7 +126,7 @@ def bench_curve(repeat: int = 3):
 
 
 def main():
-    rows = bench_linearisation() + bench_run() + bench_curve()
+    rows = bench_linearisation() + bench_run() + bench_run(step=STEP_COARSE) + bench_curve()
     for name, value, goal, detail in rows:
         print(f"| {name} | {value:.3g} | {goal} | {detail} |")
     return rows
