@@ -1,5 +1,6 @@
 """Per-wheel profile contact on the 3-D vehicle (multibody.profile_contact): static loads, mirror
-symmetry, continuity across the tread-to-flange transition, saturation of the creep forces."""
+symmetry, continuity across the tread-to-flange transition and where the rigid contact point jumps on
+the tread, saturation of the creep forces."""
 
 import numpy as np
 import pytest
@@ -84,3 +85,25 @@ def test_creep_forces_saturate_at_the_friction_limit(contact):
         F = np.hypot(out["Fx"][0, side], out["Fy"][0, side])
         N = out["N_A"][0, side] + out["N_B"][0, side]
         assert F == pytest.approx(0.35 * N, rel=1e-3)
+
+
+def test_the_tread_contact_is_continuous_where_the_rigid_contact_point_jumps(contact):
+    """S1002/60E1: the rigid contact point jumps from 753 to 742 mm at y = 0.25 mm (two tread minima
+    with gaps within 1-3.5 um of the saddle between them). The quasi-elastic tread point moves
+    continuously: over y = -1 .. 1 mm and over the roll at y = 0.25 mm the generalised forces are
+    Lipschitz (the largest change between neighbouring states shrinks with the step), and the
+    largest slope of the left wheel's normal force dN/dy stays below k_n tan(delta) of the wheel
+    climbing its rail (k_n = 1.5 N / d = 1.5e9 N/m, tan(delta) <= 0.07 in +-1 mm: 1.1e8 N/m; bound
+    1.5e8 N/m). The rigid-point model had 7.6e8 N/m there (the jump smeared over one table step)."""
+    def largest_change(h, var, lo, hi, **fixed):
+        x = np.arange(lo, hi, h)
+        rows = []
+        for v in x:
+            out = contact.evaluate(0.0, *_state(**{var: v}, **fixed))
+            rows.append(np.concatenate([out["Q"][0], [out["N_A"][0, 0] + out["N_B"][0, 0]]]))
+        return np.abs(np.diff(np.array(rows), axis=0)).max(axis=0)
+
+    for var, lo, hi, fixed in (("y", -1e-3, 1e-3, {}), ("phi", -2e-3, 2e-3, {"y": 0.25e-3})):
+        coarse, fine = largest_change(4e-6, var, lo, hi, **fixed), largest_change(1e-6, var, lo, hi, **fixed)
+        assert np.all(fine <= 0.5 * coarse + 1e-9 * np.abs(coarse).max()), var
+    assert largest_change(1e-6, "y", -1e-3, 1e-3)[-1] / 1e-6 < 1.5e8

@@ -45,12 +45,12 @@ SI units.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
 
+from ..contact import quasi_elastic
 from ..contact.geometry import FIELDS, FLAGS, NO_GAP, ContactTable
 from ..contact.kalker import kalker_coefficients
 from . import profile_kernel as pk
@@ -71,57 +71,31 @@ class ProfileSetup:
     friction: float
 
 
-def _point_columns(t, side: str, secondary: bool) -> dict:
-    """POINT columns of the table's primary (or secondary) point of one side over u."""
-    G = float(t.meta["settings"]["shear_modulus"])
-    Q = float(t.meta["settings"]["wheel_load"])
-    tag = f"2_{side}" if secondary else f"_{side}"
-    delta, yc = t[f"delta{tag}"], t[f"yc{tag}"]
-    a, b = t[f"a{tag}"], t[f"b{tag}"]
-    if secondary:
-        C11, C22, C23 = kalker_coefficients(a / b)
-        gap0 = t[f"gap2_{side}"]
-    else:
-        C11, C22, C23 = t[f"C11_{side}"], t[f"C22_{side}"], t[f"C23_{side}"]
-        gap0 = np.zeros_like(delta)
+def _point_columns(table, side: str, part: str) -> dict:
+    """POINT columns of one quasi-elastic point (contact.quasi_elastic) of one side over u."""
+    G = float(table.meta["settings"]["shear_modulus"])
+    p = quasi_elastic.points(table)[(side, part)]
+    delta, yc, a, b = p["delta"], p["yc"], p["a"], p["b"]
     ab = a * b
-    return {"gap": gap0 - (t["z_w"] + t["phi_w"] * yc), "r": t[f"r{tag}"], "sin": np.sin(delta), "cos": np.cos(delta), "yc": yc,
-            "zc": t[f"zc{tag}"], "kh": t[f"kh{tag}"], "N_ref": Q / np.cos(delta), "f11": G * ab * C11, "f22": G * ab * C22,
-            "f23": G * ab**1.5 * C23, "ratio": a / b}
+    return {"gap": p["gap0"], "r": p["r"], "sin": np.sin(delta), "cos": np.cos(delta), "yc": yc,
+            "zc": p["zc"], "kh": p["kh"], "N_ref": p["N_ref"], "f11": G * ab * p["C11"], "f22": G * ab * p["C22"],
+            "f23": G * ab**1.5 * p["C23"], "ratio": a / b}
 
 
 def kernel_table(table) -> np.ndarray:
-    """(2, n, len(SIDE)) per-side columns of a ContactTable for the kernel: points A and B
-    re-labelled by continuity of yc (module docstring); where the table has no secondary point the
-    missing one is a copy of the other with no stiffness (kh = 0), so that a point that jumps from
-    one label to the other hands its load over within one table step."""
+    """(2, n, len(SIDE)) per-side columns of a ContactTable for the kernel: point A the tread's and
+    B the flange's quasi-elastic point (module docstring). A table from `tangent_table` carries its
+    own (linear) kernel columns."""
+    if getattr(table, "kernel", None) is not None:
+        return table.kernel
     n = table.y.size
     out = np.zeros((2, n, len(pk.SIDE)))
     npt = len(pk.POINT)
     for s, side in enumerate("LR"):
-        one = np.column_stack([_point_columns(table, side, False)[c] for c in pk.POINT])
-        two = np.column_stack([_point_columns(table, side, True)[c] for c in pk.POINT])
-        # two-point contact where the flange takes part (one of the points steeper than the flange angle);
-        # the tread's own secondary minima near the centre are left to the primary point (see below)
-        steep = float(table.meta["settings"]["flange_angle"])
-        has_two = (table[f"gap2_{side}"] < 0.5 * NO_GAP) & ((table[f"delta_{side}"] > steep) | (table[f"delta2_{side}"] > steep))
-        yc, kh = pk.POINT.index("yc"), pk.POINT.index("kh")
-        A, B = np.empty_like(one), np.empty_like(two)
-        prev = [one[0, yc], math.nan]  # lateral position of tracks A and B at the last row (NaN: no point)
-        for i in range(n):
-            if has_two[i]:
-                keep = _distance(one[i, yc], prev[0]) + _distance(two[i, yc], prev[1])
-                swap = _distance(one[i, yc], prev[1]) + _distance(two[i, yc], prev[0])
-                A[i], B[i] = (one[i], two[i]) if keep <= swap else (two[i], one[i])
-                prev = [A[i, yc], B[i, yc]]
-                continue
-            on_A = _distance(one[i, yc], prev[0]) <= _distance(one[i, yc], prev[1])
-            A[i], B[i] = one[i], one[i]
-            (B if on_A else A)[i, kh] = 0.0  # the missing point: same geometry, no stiffness
-            prev = [one[i, yc], math.nan] if on_A else [math.nan, one[i, yc]]
+        for j, part in enumerate(quasi_elastic.PARTS):
+            cols = _point_columns(table, side, part)
+            out[s, :, 1 + j * npt:1 + (j + 1) * npt] = np.column_stack([cols[c] for c in pk.POINT])
         out[s, :, 0] = table["phi_w"]
-        out[s, :, 1:1 + npt] = A
-        out[s, :, 1 + npt:] = B
     return np.ascontiguousarray(out)
 
 
@@ -135,7 +109,9 @@ def tangent_table(table):
     over one table step) times y, one point per wheel (no secondary point); for the linear model of
     the same geometry (tangent conicity, contact-angle and roll coefficients). Positive quantities
     (semi-axes, Hertz constants, loads, Kalker coefficients) are kept above 1e-3 of their centre value
-    where the straight line would cross zero, far from the centre."""
+    where the straight line would cross zero, far from the centre. Its `kernel` attribute holds the
+    kernel columns (`kernel_table`) made linear in the same way: the tread point's tangent
+    geometry, and the flange point fixed at its centred values (far from contact)."""
     h = float(table.y[1] - table.y[0])
     p, m, c = table.at(h), table.at(-h), table.at(0.0)
     columns = {}
@@ -149,16 +125,17 @@ def tangent_table(table):
             if name.split("_")[0] in _POSITIVE:
                 line = np.maximum(line, 1e-3 * getattr(c, name))
             columns[name] = line
-    return ContactTable(table.y, columns, table.meta)
-
-
-def _distance(x: float, y: float) -> float:
-    """|x - y| [m] of two points' lateral positions; 1 mm if only one of them exists, 0 if neither."""
-    if math.isnan(x) and math.isnan(y):
-        return 0.0
-    if math.isnan(x) or math.isnan(y):
-        return 1e-3
-    return abs(x - y)
+    tangent = ContactTable(table.y, columns, table.meta)
+    tab = kernel_table(table)
+    i0 = table.y.size // 2
+    slope = (tab[:, i0 + 1] - tab[:, i0 - 1]) / (2 * h)
+    lines = tab[:, i0][:, None, :] + slope[:, None, :] * table.y[None, :, None]
+    kh = [1 + c * len(pk.POINT) + pk.POINT.index(name) for c in range(2) for name in ("kh", "N_ref", "f11", "f22", "f23", "ratio")]
+    lines[:, :, kh] = np.maximum(lines[:, :, kh], 1e-3 * tab[:, i0][:, None, kh])
+    flange = slice(1 + len(pk.POINT), None)
+    lines[:, :, flange] = tab[:, i0][:, None, flange]  # the flange point far away as at the centre (no force)
+    tangent.kernel = np.ascontiguousarray(lines)
+    return tangent
 
 
 class ProfileContact:
@@ -189,8 +166,8 @@ class ProfileContact:
         self.law = pk.LAW_CODES.index(creep)
         self.creep, self.mu, self.speed, self.gyroscopic = creep, float(friction), float(speed), bool(gyroscopic)
         self.I_y = np.asarray(spin_inertia, dtype=float)
-        centre = table.at(0.0)
-        self.r_nom = np.full(self.k, 0.5 * (centre.r_L + centre.r_R))
+        centre = self.tab[:, (self.tab.shape[1] - 1) // 2, 1 + pk.POINT.index("r")]
+        self.r_nom = np.full(self.k, 0.5 * (centre[0] + centre[1]))
         self.h0 = self.refs[:, 2].copy()
         self.preload = np.zeros((self.k, 2))  # static vertical approach per wheel [m] (set_static_load)
         if self.law == pk.LAW_CODES.index("fastsim"):
