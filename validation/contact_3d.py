@@ -4,8 +4,8 @@
    sum to its weight (tolerance 1e-6 relative, statics), left = right.
 2. Centre linearisation: the nonlinear 3-D model on the profiles (Exudyn's linearisation at the
    centred equilibrium, creep 'kalker-linear' so that the creep law is linear too) against the 3-D
-   model on the tangent contact geometry (profile_contact.tangent_table: every column of the table
-   linear in the shift with its central slope at the centre): hunting eigenvalue at three speeds
+   model on the tangent contact geometry (profile_contact.tangent_table: every column of the kernel's
+   quasi-elastic points linear in the shift with its central slope at the centre): hunting eigenvalue at three speeds
    and the linear critical speed, tolerance 1 % (issue 13). Then how far the paper's equivalent-
    conicity model (the 3-D model with conicity contact, and the eigen model) is from it at the
    tangent conicity and at the EN 15302 equivalent conicity for 3 mm.
@@ -34,7 +34,8 @@ from vehicle_mbs.linear.assembly import LinearModel
 from vehicle_mbs.linear.stability import critical_speed
 from vehicle_mbs.multibody.builder import FULL
 from vehicle_mbs.multibody.crosscheck import build_scenario, critical_speed_3d, hunting_3d
-from vehicle_mbs.multibody.profile_contact import ProfileContact, tangent_table
+from vehicle_mbs.multibody import profile_kernel as pk
+from vehicle_mbs.multibody.profile_contact import ProfileContact, kernel_table, tangent_table
 from vehicle_mbs.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -69,16 +70,31 @@ def force_balance(sc) -> tuple[list, bool]:
     return lines, ok
 
 
+def _quasi_elastic_slopes(table) -> dict:
+    """Centre values and central slopes of the kernel's tread points (profile_contact.kernel_table)."""
+    tab = kernel_table(table)
+    i, h = table.y.size // 2, float(table.y[1] - table.y[0])
+    col = {name: 1 + pk.POINT.index(name) for name in ("r", "sin", "cos")}
+    r = tab[:, :, col["r"]]
+    delta = np.arctan2(tab[:, :, col["sin"]], tab[:, :, col["cos"]])
+    d = lambda x: (x[i + 1] - x[i - 1]) / (2 * h)  # noqa: E731
+    return {"conicity": float(d(r[0] - r[1]) / 2), "contact_angle": float(d(delta[0] - delta[1]) / 2), "r0": float(r[0, i]),
+            "delta0": float(delta[0, i])}
+
+
 def centre(sc) -> tuple[list, bool]:
     table = table_from_scenario(sc)
     tangent = tangent_table(table)
     slopes = table.derivatives(0.0)
-    lam_t = float(slopes["conicity"])
+    quasi = _quasi_elastic_slopes(table)
+    lam_t = quasi["conicity"]
     lam_3 = float(table.conicity([3e-3])[0])
     lm = LinearModel.from_scenario(sc)
-    lines = [f"Tangent geometry at the centre (central slopes over one table step, {table.y[1] - table.y[0]:.0e} m): conicity "
-             f"{lam_t:.4f}, contact angle slope {slopes['contact_angle']:.3f} rad/m, roll slope {slopes['roll']:.5f} rad/m; "
-             f"EN 15302 equivalent conicity at 3 mm {lam_3:.4f}.", "",
+    lines = [f"Tangent geometry of the quasi-elastic tread points at the centre (central slopes over one table step, "
+             f"{table.y[1] - table.y[0]:.0e} m): conicity {lam_t:.4f}, contact angle slope {quasi['contact_angle']:.3f} rad/m, rolling "
+             f"radius {quasi['r0'] * 1e3:.3f} mm, contact angle {quasi['delta0']:.4f} rad. The rigid contact points there: conicity "
+             f"{float(slopes['conicity']):.4f}, contact angle slope {slopes['contact_angle']:.3f} rad/m, roll slope {slopes['roll']:.5f} rad/m "
+             f"(their contact point jumps at 0.25 mm); EN 15302 equivalent conicity at 3 mm {lam_3:.4f}.", "",
              "| speed [km/h] | profiles: s [1/s] | tangent geometry: s [1/s] | rel. difference |", "|---|---|---|---|"]
     ok = True
     worst = 0.0
