@@ -212,9 +212,22 @@ class ProfileContact:
         self.preload[k, side] = brentq(vertical, min(row[1], row[1 + npt]) - 1e-9, hi, xtol=1e-15)
 
     def kick_pose(self, k: int, y: float) -> tuple[float, float]:
-        """Rise [m] and roll [rad] of rigid contact at shift y [m] (the table's z_w, phi_w)."""
-        state = self.table.at(y)
-        return float(state.z_w), float(state.phi_w)
+        """Rise dz [m] and roll phi [rad] of wheelset k at shift y [m] on straight track at which both
+        tread points carry the vertical load they carry centred (so that the wheel loads start
+        unchanged): each tread point's vertical penetration d_i from Q_i = kh_i (d_i cos delta_i)^1.5
+        cos delta_i, then the two linear equations p_i - (gap_i + dz + phi yc_i) = d_i."""
+        col = {name: 1 + pk.POINT.index(name) for name in ("gap", "cos", "yc", "kh")}
+        rows = np.empty((2, 2, len(pk.SIDE)))  # (centre, shifted) x side
+        for side in (0, 1):
+            pk._row(self.tab, side, self.y0, self.dy, 0.0, rows[0, side])
+            pk._row(self.tab, side, self.y0, self.dy, y, rows[1, side])
+        c0, c1 = rows[0], rows[1]
+        pen0 = (self.preload[k] - c0[:, col["gap"]]) * c0[:, col["cos"]]
+        load = c0[:, col["kh"]] * np.maximum(pen0, 0.0) ** 1.5 * c0[:, col["cos"]]
+        d = (load / (c1[:, col["kh"]] * c1[:, col["cos"]])) ** (2.0 / 3.0) / c1[:, col["cos"]]
+        A = np.column_stack([np.ones(2), c1[:, col["yc"]]])
+        dz, phi = np.linalg.solve(A, self.preload[k] - c1[:, col["gap"]] - d)
+        return float(dz), float(phi)
 
     def _call(self, q, qd):
         t = self.track
