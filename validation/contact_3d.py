@@ -17,6 +17,14 @@
    share of the saturated creep force) and never below Nadal's value, its lower bound reached when
    the whole friction force acts against the climb.
 
+4. Step convergence of the time integration on the profiles (Shen-Hedrick-Elkins, full physics, the
+   generalized-alpha settings of multibody.simulate): a 3 mm kick at 400 km/h on straight track
+   (hunting lightly damped: frequency and decay rate of the leading wheelset's lateral motion
+   from its peaks over 1-6 s, wheel load and lateral force extremes) and a run at 300 km/h on
+   TB/T 3352 (largest and rms dynamic wheel load and lateral force), at steps 0.5 (reference) to
+   8 ms. Claim: at the step of benchmarks/bench_profile_3d.py (STEP) the hunting frequency is
+   within 1 % and its decay rate within 10 % of the reference; the wheel-force errors are reported.
+
 Run: python validation/contact_3d.py
 """
 
@@ -29,13 +37,15 @@ from pathlib import Path
 import numpy as np
 
 from vehicle_mbs.analysis.acceptance import nadal_limit
+from vehicle_mbs.analysis.multibody_growth import kicked_model
 from vehicle_mbs.contact.geometry import static_wheel_load, table_from_scenario
 from vehicle_mbs.linear.assembly import LinearModel
 from vehicle_mbs.linear.stability import critical_speed
 from vehicle_mbs.multibody.builder import FULL
-from vehicle_mbs.multibody.crosscheck import build_scenario, critical_speed_3d, hunting_3d
 from vehicle_mbs.multibody import profile_kernel as pk
+from vehicle_mbs.multibody.crosscheck import build_scenario, critical_speed_3d, hunting_3d
 from vehicle_mbs.multibody.profile_contact import ProfileContact, kernel_table, tangent_table
+from vehicle_mbs.multibody.simulate import set_scenario_track, simulate
 from vehicle_mbs.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -169,11 +179,69 @@ def nadal(sc) -> tuple[list, bool]:
     return lines, ok
 
 
+STEPS_MS = (0.5, 1.0, 2.0, 4.0, 8.0)
+BENCH_STEP = 4e-3  # benchmarks/bench_profile_3d.py STEP
+
+
+def _run(sc, speed, step, duration, kick, irregular):
+    """A run of the profile model: (record, CPU time [s])."""
+    model = kicked_model(sc, FULL, speed)
+    if irregular:
+        set_scenario_track(model, sc, duration)
+    start = time.process_time()
+    rec = simulate(model, duration, step, 200.0, kick=kick)
+    return rec, time.process_time() - start
+
+
+def _hunting(rec, skip=1.0):
+    """Frequency [Hz] and decay rate [1/s] of wheelset1.y from its upward zero crossings and the
+    log-linear fit of its peak magnitudes after `skip` [s]."""
+    y, t = rec.series("wheelset1.y"), rec.time
+    use = t >= skip
+    y, t = y[use], t[use]
+    up = np.nonzero((y[:-1] < 0) & (y[1:] >= 0))[0]
+    tz = t[up] - y[up] * (t[up + 1] - t[up]) / (y[up + 1] - y[up])
+    k = np.nonzero((np.abs(y[1:-1]) >= np.abs(y[:-2])) & (np.abs(y[1:-1]) > np.abs(y[2:])))[0] + 1
+    sigma = np.polyfit(t[k], np.log(np.abs(y[k])), 1)[0]
+    return (len(tz) - 1) / (tz[-1] - tz[0]), float(sigma)
+
+
+def step_study(sc) -> tuple[list, bool]:
+    straight = sc.with_changes(wheel_rail={"creep": "shen-hedrick-elkins"})
+    irregular = load_scenario(SCENARIO, ["wheel_rail.contact=profiles", "wheel_rail.creep=shen-hedrick-elkins", "track.irregularity=tbt3352"])
+    Q0 = static_wheel_load(sc.vehicle.params)
+    rows = []
+    for ms in STEPS_MS:
+        a, cpu_a = _run(straight, 400 / 3.6, ms * 1e-3, 6.0, 3e-3, False)
+        b, cpu_b = _run(irregular, 300 / 3.6, ms * 1e-3, 4.0, 0.0, True)
+        f, sigma = _hunting(a)
+        dq, y = b.wheel_load - Q0, b.wheel_lateral_force
+        rows.append({"ms": ms, "f": f, "sigma": sigma, "Qa": (a.wheel_load.min(), a.wheel_load.max()), "Ya": np.abs(a.wheel_lateral_force).max(),
+                     "dQmax": np.abs(dq).max(), "dQrms": float(np.sqrt(np.mean(dq**2))), "Ymax": np.abs(y).max(),
+                     "Yrms": float(np.sqrt(np.mean(y**2))), "rtf": (6.0 / cpu_a, 4.0 / cpu_b), "status": (a.status, b.status)})
+    ref = rows[0]
+    lines = ["| step [ms] | hunting f [Hz] | decay rate [1/s] | Q min-max after the kick [kN] | max Y [kN] | TB/T 3352: max / rms dQ [kN] | "
+             "max / rms Y [kN] | CPU real-time factor (kick, TB/T) |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['ms']:g} | {r['f']:.4f} | {r['sigma']:.4f} | {r['Qa'][0] / 1e3:.2f}-{r['Qa'][1] / 1e3:.2f} | {r['Ya'] / 1e3:.2f} | "
+                     f"{r['dQmax'] / 1e3:.2f} / {r['dQrms'] / 1e3:.3f} | {r['Ymax'] / 1e3:.2f} / {r['Yrms'] / 1e3:.3f} | "
+                     f"{r['rtf'][0]:.1f}, {r['rtf'][1]:.1f} |")
+    bench = next(r for r in rows if abs(r["ms"] * 1e-3 - BENCH_STEP) < 1e-9)
+    df, ds = abs(bench["f"] / ref["f"] - 1.0), abs(bench["sigma"] / ref["sigma"] - 1.0)
+    err = {k: bench[k] / ref[k] - 1.0 for k in ("dQmax", "dQrms", "Ymax", "Yrms")}
+    ok = df <= 0.01 and ds <= 0.10 and all(s == ("complete", "complete") for s in (r["status"] for r in rows))
+    lines += ["", f"At the bench step {BENCH_STEP * 1e3:g} ms against 0.5 ms: hunting frequency {df:.2%}, decay rate {ds:.1%} (claims 1 %, 10 %); "
+              f"on TB/T 3352 the largest dynamic wheel load {err['dQmax']:+.1%}, its rms {err['dQrms']:+.1%}, the largest lateral force "
+              f"{err['Ymax']:+.1%}, its rms {err['Yrms']:+.1%}. {'PASS' if ok else 'FAIL'}"]
+    return lines, ok
+
+
 def main() -> int:
     sc = load_scenario(SCENARIO, ["wheel_rail.contact=profiles", "wheel_rail.creep=kalker-linear"])
     start = time.perf_counter()
     sections = [("Force balance at rest", force_balance(sc)), ("Centre linearisation", centre(sc)),
-                ("Nadal's limit at flange climbing", nadal(sc.with_changes(wheel_rail={"creep": "shen-hedrick-elkins"})))]
+                ("Nadal's limit at flange climbing", nadal(sc.with_changes(wheel_rail={"creep": "shen-hedrick-elkins"}))),
+                ("Step convergence of the time integration", step_study(sc))]
     text = header("Per-wheel profile contact on the 3-D vehicle", Path(__file__).name, time.perf_counter() - start, sc.vehicle.params,
                   paths=PATHS)
     ok = True
