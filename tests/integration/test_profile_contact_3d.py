@@ -107,3 +107,32 @@ def test_the_tread_contact_is_continuous_where_the_rigid_contact_point_jumps(con
         coarse, fine = largest_change(4e-6, var, lo, hi, **fixed), largest_change(1e-6, var, lo, hi, **fixed)
         assert np.all(fine <= 0.5 * coarse + 1e-9 * np.abs(coarse).max()), var
     assert largest_change(1e-6, "y", -1e-3, 1e-3)[-1] / 1e-6 < 1.5e8
+
+
+def test_the_trace_carries_contact_position_angle_and_spin(tmp_path):
+    """`run` on the profiles: per wheel contact_position [m], contact_angle [rad], creepage_spin [1/m]
+    with units and dims (time, wheel). Source: geometry. At the start (centred, at rest on straight
+    track before the irregularity fades in) both wheels have the quasi-elastic tread point's angle
+    and position at u = 0, and the spin creepage of a wheel rolling at Omega = V / r0 on a contact
+    inclined by delta is -sigma sin(delta) / r0 (sigma = +1 left, -1 right)."""
+    import xarray as xr
+
+    from vehicle_mbs.cli import main
+    from vehicle_mbs.contact.quasi_elastic import points
+
+    out = tmp_path / "p3d.h5"
+    status = main(["run", "--set", "run.model=multibody", "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.creep=shen-hedrick-elkins",
+                   "--set", 'run.duration="0.2 s"', "--set", 'run.speed="300 km/h"', "--set", "track.irregularity=tbt3352", "-o", str(out),
+                   "--no-progress"])
+    assert status == 0
+    ds = xr.load_dataset(out, engine="h5netcdf")
+    for name, units in (("contact_position", "m"), ("contact_angle", "rad"), ("creepage_spin", "1/m")):
+        assert ds[name].dims == ("time", "wheel") and ds[name].attrs["units"] == units
+    sc = load_scenario(SCENARIO, ["wheel_rail.contact=profiles"])
+    table = table_from_scenario(sc)
+    centre = {c: points(table)[("L", "tread")][c][table.y.size // 2] for c in ("delta", "sw", "r")}
+    first = ds.isel(time=0)
+    np.testing.assert_allclose(first.contact_angle.values[:2], centre["delta"], rtol=1e-3)
+    np.testing.assert_allclose(first.contact_position.values[:2], centre["sw"], atol=1e-5)
+    np.testing.assert_allclose(first.creepage_spin.values[:2], [-np.sin(centre["delta"]) / centre["r"], np.sin(centre["delta"]) / centre["r"]],
+                               rtol=1e-3)

@@ -1,22 +1,21 @@
 """Wheel-rail contact per wheel from the real profiles, on the 3-D vehicle (issue 13).
 
-Geometry: the rigid contact table of the profile set (vehicle_mbs.contact.geometry.ContactTable,
-over the lateral shift u of a wheelset without yaw on straight track) gives, per wheel, up to two
-contact points (the primary and the secondary, e.g. tread and flange) with rolling radius r,
-contact angle delta, lateral and vertical position (yc, zc) relative to the axle, Hertz constant
-kh, reference semi-axes a, b at N_ref and Kalker's C_ij, and the wheelset's rigid roll phi_w(u)
-and rise z_w(u). For the kernel each wheel's points are re-labelled A and B by continuity of
-their lateral position along u (the table's primary and secondary swap where rigid contact jumps
-from tread to flange), so that every column is continuous where the physics is.
+Geometry: from the rigid contact table of the profile set (vehicle_mbs.contact.geometry.ContactTable,
+over the lateral shift u of a wheelset without yaw on straight track), per wheel two quasi-elastic
+contact points (vehicle_mbs.contact.quasi_elastic: A on the tread, B on the flange, each the load
+centroid of its part of the wheel profile at the nominal elastic approach, continuous in u where
+the rigid contact point jumps) with rolling radius r, contact angle delta, lateral and vertical
+position (yc, zc) relative to the axle, position sw on the wheel profile, Hertz constant kh,
+reference semi-axes a, b at N_ref and Kalker's C_ij; and the wheelset's rigid roll phi_w(u) and
+rise z_w(u).
 
 Per wheel i (sigma = +1 left, -1 right) of a wheelset in the track frame (multibody.track) with
 lateral shift y, rise dz from its reference height, roll phi and yaw psi relative to the track:
 
 - the wheel's shift relative to its own rail u_i = y - sigma g/2 (g the gauge deviation: each
   rail moves outward by g/2), at which the side's columns are read;
-- vertical gap of point j: gap_j = G_j(u_i) + dz + phi yc_j - p_i, with
-  G_j = gap2_j - (z_w + phi_w yc_j) the gap of point j when the wheelset is at (u, 0, 0)
-  (gap2 = 0 at the primary point) and p_i the static approach of the wheel (set by the levelling:
+- vertical gap of point j: gap_j = G_j(u_i) + dz + phi yc_j - p_i, with G_j the lowest gap of
+  point j's part when the wheelset is at (u, 0, 0) (quasi_elastic "gap0") and p_i the static approach of the wheel (set by the levelling:
   the wheel carries its static load at the reference position);
 - normal force: elastic Hertz contact N_j = kh_j d_j^1.5 for a penetration d_j = -gap_j cos(delta_j)
   > 0, along the rail's normal (0, -sigma sin(delta), cos(delta)) of the track frame. Why elastic and
@@ -39,7 +38,8 @@ lateral shift y, rise dz from its reference height, roll phi and yaw psi relativ
 
 Outputs per wheel: Y, Q [N] (lateral and vertical force on the wheel from the rail, track frame),
 N of both points [N], creepages and forces of the point with the larger N, its lateral position
-yc [m] and contact angle delta [rad], y and psi of the wheelset relative to the track, u [m].
+yc [m], contact angle delta [rad] and position on the wheel profile sw [m], y and psi of the
+wheelset relative to the track, u [m]; `SIGNALS` names those the trace carries.
 SI units.
 """
 
@@ -58,7 +58,14 @@ from .track import TrackTable, ideal
 
 #: profile_kernel.OUT entries returned per wheel by `evaluate`, under these names
 NAMES = {"Y": "Y", "Q": "Qz", "N_A": "N_A", "N_B": "N_B", "xi": "xi", "eta": "eta", "spin": "spin", "Fx": "Fx", "Feta": "Fy",
-         "yc": "yc", "delta": "delta", "u": "u"}
+         "yc": "yc", "delta": "delta", "u": "u", "sw": "sw"}
+#: Per-wheel trace signals from `evaluate` (multibody.signals): name -> (evaluate key, units, long name)
+SIGNALS = {
+    "contact_position": ("sw", "m", "lateral position of the contact on the wheel profile (load centroid of the point with the larger "
+                         "normal force; from the tape circle, towards the field side positive)"),
+    "contact_angle": ("delta", "rad", "contact angle of the point with the larger normal force (to the rail plane)"),
+    "creepage_spin": ("spin", "1/m", "spin creepage of the point with the larger normal force"),
+}
 
 
 @dataclass(frozen=True)
@@ -79,7 +86,7 @@ def _point_columns(table, side: str, part: str) -> dict:
     ab = a * b
     return {"gap": p["gap0"], "r": p["r"], "sin": np.sin(delta), "cos": np.cos(delta), "yc": yc,
             "zc": p["zc"], "kh": p["kh"], "N_ref": p["N_ref"], "f11": G * ab * p["C11"], "f22": G * ab * p["C22"],
-            "f23": G * ab**1.5 * p["C23"], "ratio": a / b}
+            "f23": G * ab**1.5 * p["C23"], "ratio": a / b, "sw": p["sw"]}
 
 
 def kernel_table(table) -> np.ndarray:
@@ -150,6 +157,7 @@ class ProfileContact:
     """
 
     normal = "elastic"
+    signals = SIGNALS
 
     def __init__(self, refs, table, creep: str, friction: float, spin_inertia, speed: float, gyroscopic: bool = True,
                  spin: bool = True):

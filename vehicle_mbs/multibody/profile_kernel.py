@@ -24,11 +24,11 @@ _she = njit(cache=True)(creep.shen_hedrick_elkins)
 _polach = njit(cache=True)(creep.polach)
 
 #: Columns of one contact point in the per-side table (`profile_contact.KernelTable`).
-POINT = ("gap", "r", "sin", "cos", "yc", "zc", "kh", "N_ref", "f11", "f22", "f23", "ratio")
+POINT = ("gap", "r", "sin", "cos", "yc", "zc", "kh", "N_ref", "f11", "f22", "f23", "ratio", "sw")
 #: Per-side columns: the wheelset's rigid roll phi_w, then two points (A, B) of POINT each.
 SIDE = ("phi_w",) + tuple(f"{c}_A" for c in POINT) + tuple(f"{c}_B" for c in POINT)
 #: Per-wheel outputs (profile_contact.ProfileContact.evaluate names them).
-OUT = ("Y", "Q", "N_A", "N_B", "xi", "eta", "spin", "Fx", "Feta", "yc", "y_rel", "psi_rel", "delta", "u")
+OUT = ("Y", "Q", "N_A", "N_B", "xi", "eta", "spin", "Fx", "Feta", "yc", "y_rel", "psi_rel", "delta", "u", "sw")
 
 
 @njit(cache=True)
@@ -136,6 +136,7 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
                     best = N
                     out = wheel[k, side]
                     out[4], out[5], out[6], out[8], out[9], out[12] = xi, eta, spin, Fe, yc, math.atan2(sd, cd)
+                    out[14] = row[o + 12]
                 wheel[k, side, 2 + j] = N
             out = wheel[k, side]
             out[0], out[1], out[7], out[10], out[11], out[13] = Yw, Qw, Fxw, y_rel, psi_rel, u

@@ -14,6 +14,8 @@ accelerations; SI units. The names follow the lateral model's trace where the qu
 - wheel_load Q [N], wheel_lateral_force Y [N] (wheel: w1L, w1R, ...): vertical and lateral contact
   force on each wheel (track frame, Y positive to the left; with rigid normal contact Q includes the
   constraints' share, simulate.constraint_wheel_loads), creepage_longitudinal / _lateral [-] per wheel;
+  on the profile contact also its `signals` (profile_contact.SIGNALS: contact_position [m],
+  contact_angle [rad], creepage_spin [1/m] per wheel), its `evaluate` at the recorded samples;
 - axle_lateral_force [N] (axle: 1, 2, ...): the sum of Y over the axle (the track shift force SumY);
 - yaw_damper_stroke [m] (yawdamper): elongation, frame point minus car body point along the axis;
   yaw_damper_force [N]: the series spring force (tension positive; not for the pure-damping model);
@@ -55,6 +57,8 @@ def spec(model) -> tuple[dict, dict]:
         out["track_alignment"] = ((), "m", "lateral alignment of the track at the leading wheelset")
         out["track_cross_level"] = ((), "m", "cross level of the track at the leading wheelset")
         out["track_gauge"] = ((), "m", "gauge deviation of the track at the leading wheelset")
+        for name, (_, units, long_name) in getattr(model.contact, "signals", {}).items():
+            out[name] = (("wheel",), units, long_name)
     if dampers:
         out["yaw_damper_stroke"] = (("yawdamper",), "m", "yaw damper stroke, frame point minus car body point (along its axis)")
         if all(e.params["model"] != "pure-damping" for e in d.elements if e.kind == "yaw_damper"):
@@ -115,6 +119,12 @@ def compute(model, record, rows: slice, floor: float) -> dict:
             s = contact.track.distance(np.asarray(bodies[lead].cg) + q[:, [ix[f"{lead}.{c}"] for c in "xyz"]])
         for component in ("alignment", "cross_level", "gauge"):
             out[f"track_{component}"] = contact.track.at(s, component)
+        extra = getattr(contact, "signals", {})
+        if extra:  # the contact's own per-wheel outputs, evaluated again at the samples
+            cols = model.state["contact_columns"]
+            rows_out = [contact.evaluate(ti, qi[cols], qdi[cols]) for ti, qi, qdi in zip(t, q, qd)]
+            for name, (key, _, _) in extra.items():
+                out[name] = np.array([r[key].ravel() for r in rows_out]).reshape(len(t), -1)
     if "yaw_damper_stroke" in names:
         axial = model.axial
         which = [i for i, sp in enumerate(axial.specs) if sp.kind == "yaw_damper"]
