@@ -136,3 +136,24 @@ def test_the_trace_carries_contact_position_angle_and_spin(tmp_path):
     np.testing.assert_allclose(first.contact_position.values[:2], centre["sw"], atol=1e-5)
     np.testing.assert_allclose(first.creepage_spin.values[:2], [-np.sin(centre["delta"]) / centre["r"], np.sin(centre["delta"]) / centre["r"]],
                                rtol=1e-3)
+
+
+def test_the_wheelset_spins_freely_even_on_its_flange(sc):
+    """Free rolling (profile_kernel._free_rolling): with linear creep (friction high enough not to
+    saturate) the longitudinal creep forces have no moment about the axle (Q of the pitch
+    coordinate; without yaw the lateral and normal forces have none), on the tread and flanging
+    (y = +-6.7 mm at the rigid contact pose: the flange rolls on a radius 17 mm larger than the other
+    wheel's tread), so a flanging wheel does not brake the wheelset; Omega lies between V / r of the
+    largest and of the smallest loaded radius."""
+    table = table_from_scenario(sc)
+    c = ProfileContact([[0.0, 0.0, 0.43]], table, "kalker-linear", 10.0, [1200.0], SPEED, gyroscopic=False)
+    for side in (0, 1):
+        c.set_static_load(0, side, 65e3)
+    for y in (6.7e-3, -6.7e-3, 3e-3):
+        st = table.at(y)
+        out = c.evaluate(0.0, *_state(y=y, z=st.z_w, phi=st.phi_w, vy=0.02))
+        scale = 0.46 * np.abs(out["Fx"]).max()
+        assert scale > 10.0
+        assert abs(out["Q"][0, 4]) <= 1e-9 * scale
+        r = [st.r_L, st.r_R, st.r2_L, st.r2_R]
+        assert SPEED / max(r) <= out["Omega"][0] <= SPEED / min(r)

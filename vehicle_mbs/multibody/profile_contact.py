@@ -26,9 +26,16 @@ lateral shift y, rise dz from its reference height, roll phi and yaw psi relativ
   tread-to-flange transition; and the wheel load Q is a force of the model, not a reaction. The
   contact's stiffness (about 1.5 N/d: 1.5e9 N/m at 70 kN) is integrated by the implicit solver;
 - creepages at point j from the 3-D velocity of the wheel's material point at the contact
-  (non-spinning wheelset with nominal rolling Omega = V / r_nom about its axle, r_nom the centred
-  rolling radius): xi = v_x / V, eta = v . (0, cos delta, sigma sin delta) / V,
+  (a wheelset without a spin coordinate, spinning at Omega about its axle): xi = v_x / V, eta = v . (0, cos delta, sigma sin delta) / V,
   spin = omega . n / V [1/m] (track frame, rails at rest);
+- the spin Omega of free rolling: the value at which the longitudinal creep forces of linear creep
+  (f11 scaled to N) have no moment about the axle, Omega = V sum f11 r / sum f11 r^2 in the
+  symmetric case (profile_kernel._free_rolling). Why: the spin of a wheelset without drive or
+  brake settles within I_y V / sum(f11 r^2), about 1 ms, so it follows the rolling radii of the
+  loaded points quasi-statically; a fixed V / r_nom would leave a net longitudinal creepage (a
+  braking force) whenever the mean rolling radius differs from r_nom: a gauge change moves both
+  treads, a flanging wheel rolls on a larger radius. Without contact Omega = V / r_nom (r_nom the
+  centred tread radius);
 - creep forces (F_x, F_eta) by the scenario's law (kalker-linear, shen-hedrick-elkins, polach,
   fastsim: vehicle_mbs.elements.creep, compiled) with the semi-axes scaled to N, a b ~ N^(2/3):
   f11, f22 ~ N^(2/3), f23 ~ N; friction limit mu N. The spin moment M_z is not applied (the creep
@@ -39,7 +46,8 @@ lateral shift y, rise dz from its reference height, roll phi and yaw psi relativ
 Outputs per wheel: Y, Q [N] (lateral and vertical force on the wheel from the rail, track frame),
 N of both points [N], creepages and forces of the point with the larger N, its lateral position
 yc [m], contact angle delta [rad] and position on the wheel profile sw [m], y and psi of the
-wheelset relative to the track, u [m]; `SIGNALS` names those the trace carries.
+wheelset relative to the track, u [m]; per wheelset Omega [rad/s]; `SIGNALS` names those the trace
+carries.
 SI units.
 """
 
@@ -255,6 +263,7 @@ class ProfileContact:
         out = {name: w[:, :, pk.OUT.index(key)].copy() for key, name in NAMES.items()}
         out["y_rel"] = w[:, 0, pk.OUT.index("y_rel")].copy()
         out["psi_rel"] = w[:, 0, pk.OUT.index("psi_rel")].copy()
+        out["Omega"] = w[:, 0, pk.OUT.index("Omega")].copy()
         out["Q"] = self._Q.reshape(self.k, 6).copy()
         return out
 

@@ -28,7 +28,7 @@ POINT = ("gap", "r", "sin", "cos", "yc", "zc", "kh", "N_ref", "f11", "f22", "f23
 #: Per-side columns: the wheelset's rigid roll phi_w, then two points (A, B) of POINT each.
 SIDE = ("phi_w",) + tuple(f"{c}_A" for c in POINT) + tuple(f"{c}_B" for c in POINT)
 #: Per-wheel outputs (profile_contact.ProfileContact.evaluate names them).
-OUT = ("Y", "Q", "N_A", "N_B", "xi", "eta", "spin", "Fx", "Feta", "yc", "y_rel", "psi_rel", "delta", "u", "sw")
+OUT = ("Y", "Q", "N_A", "N_B", "xi", "eta", "spin", "Fx", "Feta", "yc", "y_rel", "psi_rel", "delta", "u", "sw", "Omega")
 
 
 @njit(cache=True)
@@ -67,55 +67,70 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
     """Generalised forces Qgen (6 k) of k wheelsets and per wheel outputs wheel (k, 2, len(OUT)).
 
     tab (2, n, len(SIDE)): per-side table over shifts y0 + dy i [m]; h0 [m] (k) the centred axle height
-    above the rail plane; r_nom [m] (k) the rolling radius of nominal rolling Omega = V / r_nom;
-    preload [m] (k, 2) the static vertical approach of each wheel; I_y [kg m^2] (k); V [m/s]; mu [-];
-    law: index into LAW_CODES (FASTSIM table arrays fs_* for law 3); gyro: spin gyroscopic moment."""
+    above the rail plane; r_nom [m] (k) the rolling radius of the spin Omega = V / r_nom of a wheelset
+    without contact; preload [m] (k, 2) the static vertical approach of each wheel; I_y [kg m^2] (k);
+    V [m/s]; mu [-]; law: index into LAW_CODES (FASTSIM table arrays fs_* for law 3); gyro: spin
+    gyroscopic moment. The spin Omega of each wheelset is that of free rolling (`_free_rolling`)."""
     p, v, R, G, w, a = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
     O, Rt, d, rel, wt = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
-    wtt, b, rho, vc, vt, Ft, F, M, t = (np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3),
-                                        np.empty(3), np.empty(3), np.empty(3))
+    wtt, b, vt, Ft, F, M, t, axle = (np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3),
+                                     np.empty(3))
     row = np.empty(tab.shape[2])
     npt = len(POINT)
+    # per point (side, j): N, lever rho (3), velocity without spin (3) and per unit spin (3) in the track frame
+    Np, rho, v0, v1 = np.empty((2, 2)), np.empty((2, 2, 3)), np.empty((2, 2, 3)), np.empty((2, 2, 3))
+    pts = np.empty((2, 2, npt))
     for k in range(refs.shape[0]):
         _body(q, qd, k, refs, p, v, R, G, w, a)
         gauge, roll, psi_rel = _wheelset_in_track(rows, s0, ds, s_origin, s_last, k, p, R, O, Rt, d, rel)
         y_rel, dz = rel[1], rel[2] - h0[k]
-        Omega = V / r_nom[k]
         for i in range(3):
-            wt[i] = w[i] + Omega * R[i, 1]
+            axle[i] = R[i, 1]
             M[i] = 0.0
-        _to_track(Rt, wt, wtt)
-        S0, S1, S2 = 0.0, 0.0, 0.0
         for side in range(2):
             sigma = 1.0 if side == 0 else -1.0
             u = y_rel - sigma * 0.5 * gauge  # the wheel's shift relative to its own rail
             _row(tab, side, y0, dy, u, row)
-            phi_w = row[0]
-            cw, sw = math.cos(phi_w), math.sin(phi_w)
-            Yw, Qw, Fxw, best = 0.0, 0.0, 0.0, -1.0
+            cw, sw = math.cos(row[0]), math.sin(row[0])
             for j in range(2):
                 o = 1 + j * npt
+                for c in range(npt):
+                    pts[side, j, c] = row[o + c]
                 gap = row[o] + dz + roll * row[o + 4] - preload[k, side]
-                sd, cd = row[o + 2], row[o + 3]
-                pen = -gap * cd
-                N = row[o + 6] * pen * math.sqrt(pen) if pen > 0.0 else 0.0
-                # contact point: the wheel's material point at the table's position, rolled back by phi_w
+                pen = -gap * row[o + 3]
+                Np[side, j] = row[o + 6] * pen * math.sqrt(pen) if pen > 0.0 else 0.0
+                # contact point: the wheel's material point at the table's position, rolled back by the rigid roll phi_w
                 yc, zc = row[o + 4], row[o + 5]
                 b[0], b[1], b[2] = 0.0, yc * cw + zc * sw, -yc * sw + zc * cw
                 for i in range(3):
-                    rho[i] = R[i, 0] * b[0] + R[i, 1] * b[1] + R[i, 2] * b[2]
-                _cross(wt, rho, t)
+                    rho[side, j, i] = R[i, 0] * b[0] + R[i, 1] * b[1] + R[i, 2] * b[2]
+                _cross(w, rho[side, j], t)
                 for i in range(3):
-                    vc[i] = v[i] + t[i]
-                _to_track(Rt, vc, vt)
+                    t[i] += v[i]
+                _to_track(Rt, t, v0[side, j])
+                _cross(axle, rho[side, j], t)
+                _to_track(Rt, t, v1[side, j])
+        Omega = _free_rolling(Np, pts, v0, v1, V, r_nom[k])
+        for i in range(3):
+            wt[i] = w[i] + Omega * axle[i]
+        _to_track(Rt, wt, wtt)
+        S0, S1, S2 = 0.0, 0.0, 0.0
+        for side in range(2):
+            sigma = 1.0 if side == 0 else -1.0
+            Yw, Qw, Fxw, best = 0.0, 0.0, 0.0, -1.0
+            for j in range(2):
+                pt, N = pts[side, j], Np[side, j]
+                sd, cd = pt[2], pt[3]
+                for i in range(3):
+                    vt[i] = v0[side, j, i] + Omega * v1[side, j, i]
                 xi = vt[0] / V
                 eta = (vt[1] * cd + vt[2] * sigma * sd) / V
                 spin = (-wtt[1] * sigma * sd + wtt[2] * cd) / V
                 Fx, Fe = 0.0, 0.0
                 if N > 0.0:
-                    ratio_n = N / row[o + 7]
+                    ratio_n = N / pt[7]
                     k23 = ratio_n ** (2.0 / 3.0)
-                    Fx, Fe = _law(law, xi, eta, spin, row[o + 8] * k23, row[o + 9] * k23, row[o + 10] * ratio_n, mu * N, row[o + 11],
+                    Fx, Fe = _law(law, xi, eta, spin, pt[8] * k23, pt[9] * k23, pt[10] * ratio_n, mu * N, pt[11],
                                   fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims)
                 # track-frame force: creep along x and the lateral tangent (0, cos, sigma sin), normal (0, -sigma sin, cos)
                 Ft[0] = Fx
@@ -123,7 +138,7 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
                 Ft[2] = Fe * sigma * sd + N * cd
                 for i in range(3):
                     F[i] = Rt[i, 0] * Ft[0] + Rt[i, 1] * Ft[1] + Rt[i, 2] * Ft[2]
-                _cross(rho, F, t)
+                _cross(rho[side, j], F, t)
                 for i in range(3):
                     M[i] += t[i]
                 S0 += F[0]
@@ -135,9 +150,29 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
                 if N > best:
                     best = N
                     out = wheel[k, side]
-                    out[4], out[5], out[6], out[8], out[9], out[12] = xi, eta, spin, Fe, yc, math.atan2(sd, cd)
-                    out[14] = row[o + 12]
+                    out[4], out[5], out[6], out[8], out[9], out[12] = xi, eta, spin, Fe, pt[4], math.atan2(sd, cd)
+                    out[14] = pt[12]
                 wheel[k, side, 2 + j] = N
             out = wheel[k, side]
-            out[0], out[1], out[7], out[10], out[11], out[13] = Yw, Qw, Fxw, y_rel, psi_rel, u
+            out[0], out[1], out[7], out[10], out[11], out[13] = Yw, Qw, Fxw, y_rel, psi_rel, y_rel - sigma * 0.5 * gauge
+        wheel[k, 0, 15] = wheel[k, 1, 15] = Omega
         _wheelset_forces(Qgen, k, S0, S1, S2, M, G, R, w, I_y[k], Omega, gyro)
+
+
+@njit(cache=True)
+def _free_rolling(Np, pts, v0, v1, V, r_nom):
+    """Spin Omega [rad/s] of a freely rolling wheelset: the longitudinal creep forces of linear creep,
+    F_x = -f11 xi with xi = (v0_x + Omega v1_x) / V at every point, have no moment about the axle
+    (sum f11 xi v1_x = 0; f11 scaled with N^(2/3)). The spin's time constant I_y V / (sum f11 r^2) is
+    about 1 ms, so the spin follows the rolling radii quasi-statically. V / r_nom without contact."""
+    num, den = 0.0, 0.0
+    for side in range(2):
+        for j in range(2):
+            N = Np[side, j]
+            if N > 0.0:
+                f = pts[side, j, 8] * (N / pts[side, j, 7]) ** (2.0 / 3.0)
+                num += f * v0[side, j, 0] * v1[side, j, 0]
+                den += f * v1[side, j, 0] * v1[side, j, 0]
+    if den <= 0.0:
+        return V / r_nom
+    return -num / den
