@@ -24,6 +24,7 @@ sys.path.insert(0, str(ROOT))
 
 from vehicle_mbs.analysis.multibody_growth import kicked_model  # noqa: E402
 from vehicle_mbs.multibody.builder import FULL  # noqa: E402
+from vehicle_mbs.multibody.signals import static_wheel_loads  # noqa: E402
 from vehicle_mbs.multibody.simulate import set_scenario_track, simulate  # noqa: E402
 from vehicle_mbs.scenario import load_scenario  # noqa: E402
 
@@ -36,12 +37,14 @@ KICK = 3e-3
 
 def profile_run(speed_kmh: float, kick: float = KICK, step: float = STEP, duration: float = DURATION, irregular: bool = False,
                 creep: str = "shen-hedrick-elkins", sample_rate: float = 200.0):
-    """One kicked run on the profiles: (record, CPU time [s], Newton iterations per step, Jacobians per step)."""
+    """One kicked run on the profiles: (record, CPU time [s], Newton iterations per step, Jacobians per
+    step, static wheel loads (wheelsets x 2) [N])."""
     changes = PROFILES + [f"wheel_rail.creep={creep}", f"run.duration={duration}"]
     if irregular:
         changes.append("track.irregularity=tbt3352")
     sc = load_scenario(SCENARIO, changes)
     model = kicked_model(sc, FULL, speed_kmh / 3.6)
+    Q0 = static_wheel_loads(model)  # before the irregularity is set
     if irregular:
         set_scenario_track(model, sc, duration)
     start = time.process_time()
@@ -49,26 +52,23 @@ def profile_run(speed_kmh: float, kick: float = KICK, step: float = STEP, durati
     cpu = time.process_time() - start
     it = model.mbs.sys["dynamicSolver"].it
     steps = max(1, it.currentStepIndex)
-    return rec, cpu, it.newtonStepsCount / steps, it.newtonJacobiCount / steps
+    return rec, cpu, it.newtonStepsCount / steps, it.newtonJacobiCount / steps, Q0
 
 
-def unloading(rec, skip: float = 0.0) -> float:
-    """Largest wheel unloading dQ/Q = (Q_static - Q) / Q_static [-] over the run after `skip` [s]
-    (Q_static: each wheel's load at the first sample)."""
-    Q = rec.wheel_load
-    use = rec.time >= skip
-    return float(np.max((Q[0] - Q[use]) / Q[0]))
+def unloading(rec, Q0) -> float:
+    """Largest wheel unloading dQ/Q = (Q0 - Q) / Q0 [-] over the run (Q0 the static wheel loads [N])."""
+    return float(np.max((Q0 - rec.wheel_load) / Q0))
 
 
 def main():
     rows = []
     for speed, irregular in ((200.0, False), (300.0, False), (300.0, True)):
-        rec, cpu, newton, jac = profile_run(speed, irregular=irregular)
+        rec, cpu, newton, jac, Q0 = profile_run(speed, irregular=irregular)
         rows.append((f"3-D model on profiles: real-time factor on CPU time, {speed:.0f} km/h, {'TB/T 3352' if irregular else 'straight'} [-]",
                      DURATION / cpu, ">= 5",
                      f"type2, S1002/60E1, Shen-Hedrick-Elkins, full physics, {KICK * 1e3:g} mm kick, step {STEP * 1e3:g} ms, "
                      f"{DURATION:g} s simulated, CPU {cpu:.2f} s, wall {rec.wall_time:.2f} s ({rec.real_time_factor:.1f} x), "
-                     f"{newton:.2f} Newton iterations and {jac:.3f} Jacobians per step, largest dQ/Q {unloading(rec):.3f}, "
+                     f"{newton:.2f} Newton iterations and {jac:.3f} Jacobians per step, largest dQ/Q {unloading(rec, Q0):.3f}, "
                      f"status {rec.status}, load {os.getloadavg()[0]:.1f}"))
     for name, value, goal, detail in rows:
         print(f"| {name} | {value:.3g} | {goal} | {detail} |")

@@ -217,7 +217,8 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
                                       [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r, physics.gyroscopic,
                                       physics.roll_creepage)
         contact.motion = motion
-        mbs.AddObject(eii.ObjectGenericODE2(name="wheel_rail", nodeNumbers=[nodes[w.body] for w in ws], forceUserFunction=contact.force))
+        mbs.AddObject(eii.ObjectGenericODE2(name="wheel_rail", nodeNumbers=[nodes[w.body] for w in ws], forceUserFunction=contact.force,
+                                            jacobianUserFunction=getattr(contact, "jacobian", 0)))
     mbs.Assemble()
     labels = [""] * mbs.systemData.ODE2Size()
     for b in d.bodies:

@@ -67,6 +67,9 @@ from .track import TrackTable, ideal
 #: profile_kernel.OUT entries returned per wheel by `evaluate`, under these names
 NAMES = {"Y": "Y", "Q": "Qz", "N_A": "N_A", "N_B": "N_B", "xi": "xi", "eta": "eta", "spin": "spin", "Fx": "Fx", "Feta": "Fy",
          "yc": "yc", "delta": "delta", "u": "u", "sw": "sw"}
+#: relative step of the compiled forward differences of `ProfileContact.jacobian` (Exudyn's default
+#: numerical differentiation uses 1e-7 of max(|x|, 0.01) likewise)
+JACOBIAN_EPSILON = 1e-7
 #: Per-wheel trace signals from `evaluate` (multibody.signals): name -> (evaluate key, units, long name)
 SIGNALS = {
     "contact_position": ("sw", "m", "lateral position of the contact on the wheel profile (load centroid of the point with the larger "
@@ -195,6 +198,7 @@ class ProfileContact:
             self._fs = (np.zeros(2), np.zeros(2), np.zeros(2), 0.0, 1.0, np.zeros(7, dtype=np.int64))
         self.motion = None  # a speed law (vehicle_mbs.motion) that sets `speed` at each call's time, or None
         self._Q = np.zeros(6 * self.k)
+        self._J = np.zeros((6 * self.k, 6 * self.k))
         self._wheel = np.zeros((self.k, 2, len(pk.OUT)))
         self.set_track(ideal())
 
@@ -266,6 +270,19 @@ class ProfileContact:
         out["Omega"] = w[:, 0, pk.OUT.index("Omega")].copy()
         out["Q"] = self._Q.reshape(self.k, 6).copy()
         return out
+
+    def jacobian(self, mbs, t, itemNumber, q, qd, f_q, f_qd):
+        """Exudyn's jacobianUserFunction of the contact object: -(f_q dQ/dq + f_qd dQ/dqd) (6 k x 6 k),
+        compiled forward differences (profile_kernel.profile_jacobian)."""
+        if self.motion is not None:
+            self.speed = self.motion(t)
+        tr = self.track
+        P, Qf, radii, lr0, dlr, dims = self._fs
+        pk.profile_jacobian(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, tr.s0, tr.ds, tr.s_origin, self.s_last,
+                            self.refs, self.tab, self.y0, self.dy, self.h0, self.r_nom, self.preload, self.I_y, self.speed, self.mu,
+                            self.law, P, Qf, radii, lr0, dlr, dims, self.gyroscopic, float(f_q), float(f_qd), self._J, self._wheel,
+                            JACOBIAN_EPSILON)
+        return self._J
 
     def force(self, mbs, t, itemNumber, q, qd):
         if self.motion is not None:

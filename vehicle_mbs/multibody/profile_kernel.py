@@ -176,3 +176,32 @@ def _free_rolling(Np, pts, v0, v1, V, r_nom):
     if den <= 0.0:
         return V / r_nom
     return -num / den
+
+
+@njit(cache=True)
+def profile_jacobian(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
+                     fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, f_q, f_qd, J, wheel, epsilon):
+    """J (6 k x 6 k) = -(f_q dQgen/dq + f_qd dQgen/dqd): the Jacobian of the left-hand side (minus the
+    generalised forces of `profile_contact`, same arguments) as Exudyn's jacobianUserFunction wants it,
+    by forward differences with the step epsilon max(|x|, 0.01) of each coordinate (Exudyn's own
+    rule for its numerical Jacobian), in one compiled call instead of one Python call per column."""
+    n = q.size
+    base, pert = np.empty(n), np.empty(n)
+    profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
+                    fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, base, wheel)
+    x, xd = q.copy(), qd.copy()
+    J[:, :] = 0.0
+    for level in range(2):
+        factor = f_q if level == 0 else f_qd
+        v = x if level == 0 else xd
+        if factor == 0.0:
+            continue
+        for c in range(n):
+            keep = v[c]
+            h = epsilon * max(abs(keep), 0.01)
+            v[c] = keep + h
+            profile_contact(x, xd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
+                            fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, pert, wheel)
+            v[c] = keep
+            for r in range(n):
+                J[r, c] -= factor * (pert[r] - base[r]) / h
