@@ -62,7 +62,7 @@ def unloading(rec, Q0) -> float:
 
 def main():
     rows = []
-    for speed, irregular in ((200.0, False), (300.0, False), (300.0, True)):
+    for speed, irregular in ((200.0, False), (300.0, False), (200.0, True), (300.0, True)):
         rec, cpu, newton, jac, Q0 = profile_run(speed, irregular=irregular)
         rows.append((f"3-D model on profiles: real-time factor on CPU time, {speed:.0f} km/h, {'TB/T 3352' if irregular else 'straight'} [-]",
                      DURATION / cpu, ">= 5",
