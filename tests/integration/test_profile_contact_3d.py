@@ -1,5 +1,6 @@
 """Per-wheel profile contact on the 3-D vehicle (multibody.profile_contact): static loads, mirror
-symmetry, continuity across the tread-to-flange transition, saturation of the creep forces."""
+symmetry, continuity across the tread-to-flange transition and where the rigid contact point jumps on
+the tread, saturation of the creep forces."""
 
 import numpy as np
 import pytest
@@ -84,3 +85,75 @@ def test_creep_forces_saturate_at_the_friction_limit(contact):
         F = np.hypot(out["Fx"][0, side], out["Fy"][0, side])
         N = out["N_A"][0, side] + out["N_B"][0, side]
         assert F == pytest.approx(0.35 * N, rel=1e-3)
+
+
+def test_the_tread_contact_is_continuous_where_the_rigid_contact_point_jumps(contact):
+    """S1002/60E1: the rigid contact point jumps from 753 to 742 mm at y = 0.25 mm (two tread minima
+    with gaps within 1-3.5 um of the saddle between them). The quasi-elastic tread point moves
+    continuously: over y = -1 .. 1 mm and over the roll at y = 0.25 mm the generalised forces are
+    Lipschitz (the largest change between neighbouring states shrinks with the step), and the
+    largest slope of the left wheel's normal force dN/dy stays below k_n tan(delta) of the wheel
+    climbing its rail (k_n = 1.5 N / d = 1.5e9 N/m, tan(delta) <= 0.07 in +-1 mm: 1.1e8 N/m; bound
+    1.5e8 N/m). The rigid-point model had 7.6e8 N/m there (the jump smeared over one table step)."""
+    def largest_change(h, var, lo, hi, **fixed):
+        x = np.arange(lo, hi, h)
+        rows = []
+        for v in x:
+            out = contact.evaluate(0.0, *_state(**{var: v}, **fixed))
+            rows.append(np.concatenate([out["Q"][0], [out["N_A"][0, 0] + out["N_B"][0, 0]]]))
+        return np.abs(np.diff(np.array(rows), axis=0)).max(axis=0)
+
+    for var, lo, hi, fixed in (("y", -1e-3, 1e-3, {}), ("phi", -2e-3, 2e-3, {"y": 0.25e-3})):
+        coarse, fine = largest_change(4e-6, var, lo, hi, **fixed), largest_change(1e-6, var, lo, hi, **fixed)
+        assert np.all(fine <= 0.5 * coarse + 1e-9 * np.abs(coarse).max()), var
+    assert largest_change(1e-6, "y", -1e-3, 1e-3)[-1] / 1e-6 < 1.5e8
+
+
+def test_the_trace_carries_contact_position_angle_and_spin(tmp_path):
+    """`run` on the profiles: per wheel contact_position [m], contact_angle [rad], creepage_spin [1/m]
+    with units and dims (time, wheel). Source: geometry. At the start (centred, at rest on straight
+    track before the irregularity fades in) both wheels have the quasi-elastic tread point's angle
+    and position at u = 0, and the spin creepage of a wheel rolling at Omega = V / r0 on a contact
+    inclined by delta is -sigma sin(delta) / r0 (sigma = +1 left, -1 right)."""
+    import xarray as xr
+
+    from vehicle_mbs.cli import main
+    from vehicle_mbs.contact.quasi_elastic import points
+
+    out = tmp_path / "p3d.h5"
+    status = main(["run", "--set", "run.model=multibody", "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.creep=shen-hedrick-elkins",
+                   "--set", 'run.duration="0.2 s"', "--set", 'run.speed="300 km/h"', "--set", "track.irregularity=tbt3352", "-o", str(out),
+                   "--no-progress"])
+    assert status == 0
+    ds = xr.load_dataset(out, engine="h5netcdf")
+    for name, units in (("contact_position", "m"), ("contact_angle", "rad"), ("creepage_spin", "1/m")):
+        assert ds[name].dims == ("time", "wheel") and ds[name].attrs["units"] == units
+    sc = load_scenario(SCENARIO, ["wheel_rail.contact=profiles"])
+    table = table_from_scenario(sc)
+    centre = {c: points(table)[("L", "tread")][c][table.y.size // 2] for c in ("delta", "sw", "r")}
+    first = ds.isel(time=0)
+    np.testing.assert_allclose(first.contact_angle.values[:2], centre["delta"], rtol=1e-3)
+    np.testing.assert_allclose(first.contact_position.values[:2], centre["sw"], atol=1e-5)
+    np.testing.assert_allclose(first.creepage_spin.values[:2], [-np.sin(centre["delta"]) / centre["r"], np.sin(centre["delta"]) / centre["r"]],
+                               rtol=1e-3)
+
+
+def test_the_wheelset_spins_freely_even_on_its_flange(sc):
+    """Free rolling (profile_kernel._free_rolling): with linear creep (friction high enough not to
+    saturate) the longitudinal creep forces have no moment about the axle (Q of the pitch
+    coordinate; without yaw the lateral and normal forces have none), on the tread and flanging
+    (y = +-6.7 mm at the rigid contact pose: the flange rolls on a radius 17 mm larger than the other
+    wheel's tread), so a flanging wheel does not brake the wheelset; Omega lies between V / r of the
+    largest and of the smallest loaded radius."""
+    table = table_from_scenario(sc)
+    c = ProfileContact([[0.0, 0.0, 0.43]], table, "kalker-linear", 10.0, [1200.0], SPEED, gyroscopic=False)
+    for side in (0, 1):
+        c.set_static_load(0, side, 65e3)
+    for y in (6.7e-3, -6.7e-3, 3e-3):
+        st = table.at(y)
+        out = c.evaluate(0.0, *_state(y=y, z=st.z_w, phi=st.phi_w, vy=0.02))
+        scale = 0.46 * np.abs(out["Fx"]).max()
+        assert scale > 10.0
+        assert abs(out["Q"][0, 4]) <= 1e-9 * scale
+        r = [st.r_L, st.r_R, st.r2_L, st.r2_R]
+        assert SPEED / max(r) <= out["Omega"][0] <= SPEED / min(r)
