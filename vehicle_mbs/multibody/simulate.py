@@ -95,20 +95,36 @@ def set_design_track(model, design, irregularity, duration: float) -> None:
     set_track(model, table)
 
 
-def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
+#: Modified-Newton iterations before a new Jacobian, by the wheel-rail contact's kind (`reuse_of`).
+#: Conicity contact: 3 (in a curve the headings and the cant turn the bodies away from the last
+#: Jacobian's configuration; R 3000 m, 150 mm, 200 km/h: 4.7 -> 3.5 iterations per step, 27 % less
+#: CPU; straight runs never need a fourth iteration). Profile contact: 6 (its contact stiffness and
+#: angle change with the shift: on TB/T 3352 at 300 km/h the Jacobians fell from 0.36 to 0.03 per
+#: step, 4.3 -> 5.8 iterations, CPU -40 %, wheelset 1 at 5 s equal to 1e-6 of its value; on the
+#: curve_r3000 scenario -5..-15 % CPU).
+JACOBIAN_REUSE = {"conicity": 3, "profiles": 6}
+
+
+def reuse_of(model) -> int:
+    """JACOBIAN_REUSE of `model`'s contact ('profiles' for the per-wheel profile contact)."""
+    from .profile_contact import ProfileContact
+
+    return JACOBIAN_REUSE["profiles" if isinstance(model.contact, ProfileContact) else "conicity"]
+
+
+def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6,
+             reuse: int = JACOBIAN_REUSE["conicity"]) -> exu.SimulationSettings:
     """Fixed-step implicit settings; Newton relative tolerance 1e-6 (1e-8 gives the same kicked-run
-    eigenvalue to the digits of validation/multibody_time_domain.md, at 10 % more cost)."""
+    eigenvalue to the digits of validation/multibody_time_domain.md, at 10 % more cost); `reuse`
+    modified-Newton iterations before a new Jacobian (JACOBIAN_REUSE)."""
     s = exu.SimulationSettings()
     ti = s.timeIntegration
     ti.numberOfSteps = max(1, int(round(duration / step)))
     ti.endTime = ti.numberOfSteps * step
     ti.verboseMode = 0
     ti.newton.useModifiedNewton = True
-    # a new Jacobian after 3 modified iterations, not 8: in a curve the headings and the cant turn the
-    # bodies away from the configuration of the last Jacobian (R 3000 m, 150 mm, 200 km/h: 4.7 -> 3.5
-    # iterations per step, 27 % less CPU); the straight runs measured never need a fourth iteration
-    ti.newton.maxModifiedNewtonIterations = 3
-    ti.newton.maxModifiedNewtonRestartIterations = 3
+    ti.newton.maxModifiedNewtonIterations = reuse
+    ti.newton.maxModifiedNewtonRestartIterations = reuse
     ti.newton.relativeTolerance = relative_tolerance
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
@@ -141,7 +157,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             q0[model.index[f"{lead}.z"]] += rise
             q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
-    s = settings(duration, step, spectral_radius, relative_tolerance)
+    s = settings(duration, step, spectral_radius, relative_tolerance, reuse_of(model))
     n_steps = int(s.timeIntegration.numberOfSteps)
     stride = max(1, int(round(1.0 / (sample_rate * step))))
     n = len(model.labels)
