@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from vehicle_mbs.cli import main
-from vehicle_mbs.mbs.linearize import eigen
+from vehicle_mbs.multibody.linearize import eigen
 from vehicle_mbs.multibody.builder import FULL, PAPER, build
 from vehicle_mbs.multibody.crosscheck import build_scenario, description_of
 from vehicle_mbs.multibody.linearize import linearize, split

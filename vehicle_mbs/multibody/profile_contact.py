@@ -1,22 +1,21 @@
 """Wheel-rail contact per wheel from the real profiles, on the 3-D vehicle (issue 13).
 
-Geometry: the rigid contact table of the profile set (vehicle_mbs.contact.geometry.ContactTable,
-over the lateral shift u of a wheelset without yaw on straight track) gives, per wheel, up to two
-contact points (the primary and the secondary, e.g. tread and flange) with rolling radius r,
-contact angle delta, lateral and vertical position (yc, zc) relative to the axle, Hertz constant
-kh, reference semi-axes a, b at N_ref and Kalker's C_ij, and the wheelset's rigid roll phi_w(u)
-and rise z_w(u). For the kernel each wheel's points are re-labelled A and B by continuity of
-their lateral position along u (the table's primary and secondary swap where rigid contact jumps
-from tread to flange), so that every column is continuous where the physics is.
+Geometry: from the rigid contact table of the profile set (vehicle_mbs.contact.geometry.ContactTable,
+over the lateral shift u of a wheelset without yaw on straight track), per wheel two quasi-elastic
+contact points (vehicle_mbs.contact.quasi_elastic: A on the tread, B on the flange, each the load
+centroid of its part of the wheel profile at the nominal elastic approach, continuous in u where
+the rigid contact point jumps) with rolling radius r, contact angle delta, lateral and vertical
+position (yc, zc) relative to the axle, position sw on the wheel profile, Hertz constant kh,
+reference semi-axes a, b at N_ref and Kalker's C_ij; and the wheelset's rigid roll phi_w(u) and
+rise z_w(u).
 
 Per wheel i (sigma = +1 left, -1 right) of a wheelset in the track frame (multibody.track) with
 lateral shift y, rise dz from its reference height, roll phi and yaw psi relative to the track:
 
 - the wheel's shift relative to its own rail u_i = y - sigma g/2 (g the gauge deviation: each
   rail moves outward by g/2), at which the side's columns are read;
-- vertical gap of point j: gap_j = G_j(u_i) + dz + phi yc_j - p_i, with
-  G_j = gap2_j - (z_w + phi_w yc_j) the gap of point j when the wheelset is at (u, 0, 0)
-  (gap2 = 0 at the primary point) and p_i the static approach of the wheel (set by the levelling:
+- vertical gap of point j: gap_j = G_j(u_i) + dz + phi yc_j - p_i, with G_j the lowest gap of
+  point j's part when the wheelset is at (u, 0, 0) (quasi_elastic "gap0") and p_i the static approach of the wheel (set by the levelling:
   the wheel carries its static load at the reference position);
 - normal force: elastic Hertz contact N_j = kh_j d_j^1.5 for a penetration d_j = -gap_j cos(delta_j)
   > 0, along the rail's normal (0, -sigma sin(delta), cos(delta)) of the track frame. Why elastic and
@@ -27,9 +26,16 @@ lateral shift y, rise dz from its reference height, roll phi and yaw psi relativ
   tread-to-flange transition; and the wheel load Q is a force of the model, not a reaction. The
   contact's stiffness (about 1.5 N/d: 1.5e9 N/m at 70 kN) is integrated by the implicit solver;
 - creepages at point j from the 3-D velocity of the wheel's material point at the contact
-  (non-spinning wheelset with nominal rolling Omega = V / r_nom about its axle, r_nom the centred
-  rolling radius): xi = v_x / V, eta = v . (0, cos delta, sigma sin delta) / V,
+  (a wheelset without a spin coordinate, spinning at Omega about its axle): xi = v_x / V, eta = v . (0, cos delta, sigma sin delta) / V,
   spin = omega . n / V [1/m] (track frame, rails at rest);
+- the spin Omega of free rolling: the value at which the longitudinal creep forces of linear creep
+  (f11 scaled to N) have no moment about the axle, Omega = V sum f11 r / sum f11 r^2 in the
+  symmetric case (profile_kernel._free_rolling). Why: the spin of a wheelset without drive or
+  brake settles within I_y V / sum(f11 r^2), about 1 ms, so it follows the rolling radii of the
+  loaded points quasi-statically; a fixed V / r_nom would leave a net longitudinal creepage (a
+  braking force) whenever the mean rolling radius differs from r_nom: a gauge change moves both
+  treads, a flanging wheel rolls on a larger radius. Without contact Omega = V / r_nom (r_nom the
+  centred tread radius);
 - creep forces (F_x, F_eta) by the scenario's law (kalker-linear, shen-hedrick-elkins, polach,
   fastsim: vehicle_mbs.elements.creep, compiled) with the semi-axes scaled to N, a b ~ N^(2/3):
   f11, f22 ~ N^(2/3), f23 ~ N; friction limit mu N. The spin moment M_z is not applied (the creep
@@ -39,18 +45,20 @@ lateral shift y, rise dz from its reference height, roll phi and yaw psi relativ
 
 Outputs per wheel: Y, Q [N] (lateral and vertical force on the wheel from the rail, track frame),
 N of both points [N], creepages and forces of the point with the larger N, its lateral position
-yc [m] and contact angle delta [rad], y and psi of the wheelset relative to the track, u [m].
+yc [m], contact angle delta [rad] and position on the wheel profile sw [m], y and psi of the
+wheelset relative to the track, u [m]; per wheelset Omega [rad/s]; `SIGNALS` names those the trace
+carries.
 SI units.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
 
+from ..contact import quasi_elastic
 from ..contact.geometry import FIELDS, FLAGS, NO_GAP, ContactTable
 from ..contact.kalker import kalker_coefficients
 from . import profile_kernel as pk
@@ -58,7 +66,17 @@ from .track import TrackTable, ideal
 
 #: profile_kernel.OUT entries returned per wheel by `evaluate`, under these names
 NAMES = {"Y": "Y", "Q": "Qz", "N_A": "N_A", "N_B": "N_B", "xi": "xi", "eta": "eta", "spin": "spin", "Fx": "Fx", "Feta": "Fy",
-         "yc": "yc", "delta": "delta", "u": "u"}
+         "yc": "yc", "delta": "delta", "u": "u", "sw": "sw"}
+#: relative step of the compiled forward differences of `ProfileContact.jacobian` (Exudyn's default
+#: numerical differentiation uses 1e-7 of max(|x|, 0.01) likewise)
+JACOBIAN_EPSILON = 1e-7
+#: Per-wheel trace signals from `evaluate` (multibody.signals): name -> (evaluate key, units, long name)
+SIGNALS = {
+    "contact_position": ("sw", "m", "lateral position of the contact on the wheel profile (load centroid of the point with the larger "
+                         "normal force; from the tape circle, towards the field side positive)"),
+    "contact_angle": ("delta", "rad", "contact angle of the point with the larger normal force (to the rail plane)"),
+    "creepage_spin": ("spin", "1/m", "spin creepage of the point with the larger normal force"),
+}
 
 
 @dataclass(frozen=True)
@@ -71,57 +89,31 @@ class ProfileSetup:
     friction: float
 
 
-def _point_columns(t, side: str, secondary: bool) -> dict:
-    """POINT columns of the table's primary (or secondary) point of one side over u."""
-    G = float(t.meta["settings"]["shear_modulus"])
-    Q = float(t.meta["settings"]["wheel_load"])
-    tag = f"2_{side}" if secondary else f"_{side}"
-    delta, yc = t[f"delta{tag}"], t[f"yc{tag}"]
-    a, b = t[f"a{tag}"], t[f"b{tag}"]
-    if secondary:
-        C11, C22, C23 = kalker_coefficients(a / b)
-        gap0 = t[f"gap2_{side}"]
-    else:
-        C11, C22, C23 = t[f"C11_{side}"], t[f"C22_{side}"], t[f"C23_{side}"]
-        gap0 = np.zeros_like(delta)
+def _point_columns(table, side: str, part: str) -> dict:
+    """POINT columns of one quasi-elastic point (contact.quasi_elastic) of one side over u."""
+    G = float(table.meta["settings"]["shear_modulus"])
+    p = quasi_elastic.points(table)[(side, part)]
+    delta, yc, a, b = p["delta"], p["yc"], p["a"], p["b"]
     ab = a * b
-    return {"gap": gap0 - (t["z_w"] + t["phi_w"] * yc), "r": t[f"r{tag}"], "sin": np.sin(delta), "cos": np.cos(delta), "yc": yc,
-            "zc": t[f"zc{tag}"], "kh": t[f"kh{tag}"], "N_ref": Q / np.cos(delta), "f11": G * ab * C11, "f22": G * ab * C22,
-            "f23": G * ab**1.5 * C23, "ratio": a / b}
+    return {"gap": p["gap0"], "r": p["r"], "sin": np.sin(delta), "cos": np.cos(delta), "yc": yc,
+            "zc": p["zc"], "kh": p["kh"], "N_ref": p["N_ref"], "f11": G * ab * p["C11"], "f22": G * ab * p["C22"],
+            "f23": G * ab**1.5 * p["C23"], "ratio": a / b, "sw": p["sw"]}
 
 
 def kernel_table(table) -> np.ndarray:
-    """(2, n, len(SIDE)) per-side columns of a ContactTable for the kernel: points A and B
-    re-labelled by continuity of yc (module docstring); where the table has no secondary point the
-    missing one is a copy of the other with no stiffness (kh = 0), so that a point that jumps from
-    one label to the other hands its load over within one table step."""
+    """(2, n, len(SIDE)) per-side columns of a ContactTable for the kernel: point A the tread's and
+    B the flange's quasi-elastic point (module docstring). A table from `tangent_table` carries its
+    own (linear) kernel columns."""
+    if getattr(table, "kernel", None) is not None:
+        return table.kernel
     n = table.y.size
     out = np.zeros((2, n, len(pk.SIDE)))
     npt = len(pk.POINT)
     for s, side in enumerate("LR"):
-        one = np.column_stack([_point_columns(table, side, False)[c] for c in pk.POINT])
-        two = np.column_stack([_point_columns(table, side, True)[c] for c in pk.POINT])
-        # two-point contact where the flange takes part (one of the points steeper than the flange angle);
-        # the tread's own secondary minima near the centre are left to the primary point (see below)
-        steep = float(table.meta["settings"]["flange_angle"])
-        has_two = (table[f"gap2_{side}"] < 0.5 * NO_GAP) & ((table[f"delta_{side}"] > steep) | (table[f"delta2_{side}"] > steep))
-        yc, kh = pk.POINT.index("yc"), pk.POINT.index("kh")
-        A, B = np.empty_like(one), np.empty_like(two)
-        prev = [one[0, yc], math.nan]  # lateral position of tracks A and B at the last row (NaN: no point)
-        for i in range(n):
-            if has_two[i]:
-                keep = _distance(one[i, yc], prev[0]) + _distance(two[i, yc], prev[1])
-                swap = _distance(one[i, yc], prev[1]) + _distance(two[i, yc], prev[0])
-                A[i], B[i] = (one[i], two[i]) if keep <= swap else (two[i], one[i])
-                prev = [A[i, yc], B[i, yc]]
-                continue
-            on_A = _distance(one[i, yc], prev[0]) <= _distance(one[i, yc], prev[1])
-            A[i], B[i] = one[i], one[i]
-            (B if on_A else A)[i, kh] = 0.0  # the missing point: same geometry, no stiffness
-            prev = [one[i, yc], math.nan] if on_A else [math.nan, one[i, yc]]
+        for j, part in enumerate(quasi_elastic.PARTS):
+            cols = _point_columns(table, side, part)
+            out[s, :, 1 + j * npt:1 + (j + 1) * npt] = np.column_stack([cols[c] for c in pk.POINT])
         out[s, :, 0] = table["phi_w"]
-        out[s, :, 1:1 + npt] = A
-        out[s, :, 1 + npt:] = B
     return np.ascontiguousarray(out)
 
 
@@ -135,7 +127,9 @@ def tangent_table(table):
     over one table step) times y, one point per wheel (no secondary point); for the linear model of
     the same geometry (tangent conicity, contact-angle and roll coefficients). Positive quantities
     (semi-axes, Hertz constants, loads, Kalker coefficients) are kept above 1e-3 of their centre value
-    where the straight line would cross zero, far from the centre."""
+    where the straight line would cross zero, far from the centre. Its `kernel` attribute holds the
+    kernel columns (`kernel_table`) made linear in the same way: the tread point's tangent
+    geometry, and the flange point fixed at its centred values (far from contact)."""
     h = float(table.y[1] - table.y[0])
     p, m, c = table.at(h), table.at(-h), table.at(0.0)
     columns = {}
@@ -149,16 +143,17 @@ def tangent_table(table):
             if name.split("_")[0] in _POSITIVE:
                 line = np.maximum(line, 1e-3 * getattr(c, name))
             columns[name] = line
-    return ContactTable(table.y, columns, table.meta)
-
-
-def _distance(x: float, y: float) -> float:
-    """|x - y| [m] of two points' lateral positions; 1 mm if only one of them exists, 0 if neither."""
-    if math.isnan(x) and math.isnan(y):
-        return 0.0
-    if math.isnan(x) or math.isnan(y):
-        return 1e-3
-    return abs(x - y)
+    tangent = ContactTable(table.y, columns, table.meta)
+    tab = kernel_table(table)
+    i0 = table.y.size // 2
+    slope = (tab[:, i0 + 1] - tab[:, i0 - 1]) / (2 * h)
+    lines = tab[:, i0][:, None, :] + slope[:, None, :] * table.y[None, :, None]
+    kh = [1 + c * len(pk.POINT) + pk.POINT.index(name) for c in range(2) for name in ("kh", "N_ref", "f11", "f22", "f23", "ratio")]
+    lines[:, :, kh] = np.maximum(lines[:, :, kh], 1e-3 * tab[:, i0][:, None, kh])
+    flange = slice(1 + len(pk.POINT), None)
+    lines[:, :, flange] = tab[:, i0][:, None, flange]  # the flange point far away as at the centre (no force)
+    tangent.kernel = np.ascontiguousarray(lines)
+    return tangent
 
 
 class ProfileContact:
@@ -173,6 +168,7 @@ class ProfileContact:
     """
 
     normal = "elastic"
+    signals = SIGNALS
 
     def __init__(self, refs, table, creep: str, friction: float, spin_inertia, speed: float, gyroscopic: bool = True,
                  spin: bool = True):
@@ -189,8 +185,8 @@ class ProfileContact:
         self.law = pk.LAW_CODES.index(creep)
         self.creep, self.mu, self.speed, self.gyroscopic = creep, float(friction), float(speed), bool(gyroscopic)
         self.I_y = np.asarray(spin_inertia, dtype=float)
-        centre = table.at(0.0)
-        self.r_nom = np.full(self.k, 0.5 * (centre.r_L + centre.r_R))
+        centre = self.tab[:, (self.tab.shape[1] - 1) // 2, 1 + pk.POINT.index("r")]
+        self.r_nom = np.full(self.k, 0.5 * (centre[0] + centre[1]))
         self.h0 = self.refs[:, 2].copy()
         self.preload = np.zeros((self.k, 2))  # static vertical approach per wheel [m] (set_static_load)
         if self.law == pk.LAW_CODES.index("fastsim"):
@@ -202,6 +198,7 @@ class ProfileContact:
             self._fs = (np.zeros(2), np.zeros(2), np.zeros(2), 0.0, 1.0, np.zeros(7, dtype=np.int64))
         self.motion = None  # a speed law (vehicle_mbs.motion) that sets `speed` at each call's time, or None
         self._Q = np.zeros(6 * self.k)
+        self._J = np.zeros((6 * self.k, 6 * self.k))
         self._wheel = np.zeros((self.k, 2, len(pk.OUT)))
         self.set_track(ideal())
 
@@ -235,9 +232,22 @@ class ProfileContact:
         self.preload[k, side] = brentq(vertical, min(row[1], row[1 + npt]) - 1e-9, hi, xtol=1e-15)
 
     def kick_pose(self, k: int, y: float) -> tuple[float, float]:
-        """Rise [m] and roll [rad] of rigid contact at shift y [m] (the table's z_w, phi_w)."""
-        state = self.table.at(y)
-        return float(state.z_w), float(state.phi_w)
+        """Rise dz [m] and roll phi [rad] of wheelset k at shift y [m] on straight track at which both
+        tread points carry the vertical load they carry centred (so that the wheel loads start
+        unchanged): each tread point's vertical penetration d_i from Q_i = kh_i (d_i cos delta_i)^1.5
+        cos delta_i, then the two linear equations p_i - (gap_i + dz + phi yc_i) = d_i."""
+        col = {name: 1 + pk.POINT.index(name) for name in ("gap", "cos", "yc", "kh")}
+        rows = np.empty((2, 2, len(pk.SIDE)))  # (centre, shifted) x side
+        for side in (0, 1):
+            pk._row(self.tab, side, self.y0, self.dy, 0.0, rows[0, side])
+            pk._row(self.tab, side, self.y0, self.dy, y, rows[1, side])
+        c0, c1 = rows[0], rows[1]
+        pen0 = (self.preload[k] - c0[:, col["gap"]]) * c0[:, col["cos"]]
+        load = c0[:, col["kh"]] * np.maximum(pen0, 0.0) ** 1.5 * c0[:, col["cos"]]
+        d = (load / (c1[:, col["kh"]] * c1[:, col["cos"]])) ** (2.0 / 3.0) / c1[:, col["cos"]]
+        A = np.column_stack([np.ones(2), c1[:, col["yc"]]])
+        dz, phi = np.linalg.solve(A, self.preload[k] - c1[:, col["gap"]] - d)
+        return float(dz), float(phi)
 
     def _call(self, q, qd):
         t = self.track
@@ -257,8 +267,22 @@ class ProfileContact:
         out = {name: w[:, :, pk.OUT.index(key)].copy() for key, name in NAMES.items()}
         out["y_rel"] = w[:, 0, pk.OUT.index("y_rel")].copy()
         out["psi_rel"] = w[:, 0, pk.OUT.index("psi_rel")].copy()
+        out["Omega"] = w[:, 0, pk.OUT.index("Omega")].copy()
         out["Q"] = self._Q.reshape(self.k, 6).copy()
         return out
+
+    def jacobian(self, mbs, t, itemNumber, q, qd, f_q, f_qd):
+        """Exudyn's jacobianUserFunction of the contact object: -(f_q dQ/dq + f_qd dQ/dqd) (6 k x 6 k),
+        compiled forward differences (profile_kernel.profile_jacobian)."""
+        if self.motion is not None:
+            self.speed = self.motion(t)
+        tr = self.track
+        P, Qf, radii, lr0, dlr, dims = self._fs
+        pk.profile_jacobian(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, tr.s0, tr.ds, tr.s_origin, self.s_last,
+                            self.refs, self.tab, self.y0, self.dy, self.h0, self.r_nom, self.preload, self.I_y, self.speed, self.mu,
+                            self.law, P, Qf, radii, lr0, dlr, dims, self.gyroscopic, float(f_q), float(f_qd), self._J, self._wheel,
+                            JACOBIAN_EPSILON)
+        return self._J
 
     def force(self, mbs, t, itemNumber, q, qd):
         if self.motion is not None:

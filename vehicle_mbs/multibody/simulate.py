@@ -116,20 +116,36 @@ def wheelbase_spread(model) -> float:
     return max(xs) - min(xs)
 
 
-def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6) -> exu.SimulationSettings:
+#: Modified-Newton iterations before a new Jacobian, by the wheel-rail contact's kind (`reuse_of`).
+#: Conicity contact: 3 (in a curve the headings and the cant turn the bodies away from the last
+#: Jacobian's configuration; R 3000 m, 150 mm, 200 km/h: 4.7 -> 3.5 iterations per step, 27 % less
+#: CPU; straight runs never need a fourth iteration). Profile contact: 6 (its contact stiffness and
+#: angle change with the shift: on TB/T 3352 at 300 km/h the Jacobians fell from 0.36 to 0.03 per
+#: step, 4.3 -> 5.8 iterations, CPU -40 %, wheelset 1 at 5 s equal to 1e-6 of its value; on the
+#: curve_r3000 scenario -5..-15 % CPU).
+JACOBIAN_REUSE = {"conicity": 3, "profiles": 6}
+
+
+def reuse_of(model) -> int:
+    """JACOBIAN_REUSE of `model`'s contact ('profiles' for the per-wheel profile contact)."""
+    from .profile_contact import ProfileContact
+
+    return JACOBIAN_REUSE["profiles" if isinstance(model.contact, ProfileContact) else "conicity"]
+
+
+def settings(duration: float, step: float, spectral_radius: float = 0.9, relative_tolerance: float = 1e-6,
+             reuse: int = JACOBIAN_REUSE["conicity"]) -> exu.SimulationSettings:
     """Fixed-step implicit settings; Newton relative tolerance 1e-6 (1e-8 gives the same kicked-run
-    eigenvalue to the digits of validation/time_domain.md, at 10 % more cost)."""
+    eigenvalue to the digits of validation/time_domain.md, at 10 % more cost); `reuse`
+    modified-Newton iterations before a new Jacobian (JACOBIAN_REUSE)."""
     s = exu.SimulationSettings()
     ti = s.timeIntegration
     ti.numberOfSteps = max(1, int(round(duration / step)))
     ti.endTime = ti.numberOfSteps * step
     ti.verboseMode = 0
     ti.newton.useModifiedNewton = True
-    # a new Jacobian after 3 modified iterations, not 8: in a curve the headings and the cant turn the
-    # bodies away from the configuration of the last Jacobian (R 3000 m, 150 mm, 200 km/h: 4.7 -> 3.5
-    # iterations per step, 27 % less CPU); the straight runs measured never need a fourth iteration
-    ti.newton.maxModifiedNewtonIterations = 3
-    ti.newton.maxModifiedNewtonRestartIterations = 3
+    ti.newton.maxModifiedNewtonIterations = reuse
+    ti.newton.maxModifiedNewtonRestartIterations = reuse
     ti.newton.relativeTolerance = relative_tolerance
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
@@ -167,7 +183,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             q0[model.index[f"{lead}.z"]] += rise
             q0[model.index[f"{lead}.phi"]] += roll
         mbs.systemData.SetODE2Coordinates(q0.tolist(), exu.ConfigurationType.Initial)
-    s = settings(duration, step, spectral_radius, relative_tolerance)
+    s = settings(duration, step, spectral_radius, relative_tolerance, reuse_of(model))
     if not model.physics.gravity:
         s.timeIntegration.newton.absoluteTolerance = ABSOLUTE_TOLERANCE_NO_GRAVITY
     n_steps = int(s.timeIntegration.numberOfSteps)
@@ -185,10 +201,13 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0, "last": 0.0}
     dt_sample = stride * step
     buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
+    trolleys = model.state["trolleys"]
+    rigid = bool(model.state.get("normal_locks"))  # rigid normal contact: the constraints carry a share of Q
 
     def pre_step(mbs_, t):
         # Exudyn passes the end time of the coming step; the state is at its start: the previous
         # step's end, or the same start again when the solver retries a step with a smaller one
+        trolleys.place(t)
         start = state["start"] if t < state["end"] - 1e-12 else state["end"]
         state["start"], state["end"] = start, t
         k = state["step"]
@@ -198,8 +217,9 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
         if start < state["next"] - 1e-6 * step:
             return True
         state["next"] += dt_sample
-        q = np.asarray(mbs_.systemData.GetODE2Coordinates())
-        if not np.all(np.isfinite(q)):
+        sd = mbs_.systemData
+        q = np.asarray(sd.GetODE2Coordinates())
+        if not math.isfinite(q.sum()):  # a NaN or an infinity anywhere (or a sum beyond 1e308)
             state["stop"] = ("diverged", f"non-finite state at t = {start:.3f} s")
             return False
         r = state["row"]
@@ -214,12 +234,13 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             else:  # more samples than planned (retried steps): grow
                 buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
         Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
-        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, mbs_.systemData.GetODE2Coordinates_t(), mbs_.systemData.GetODE2Coordinates_tt()
+        Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
         state["row"], state["last"] = r + 1, start
         if contact is not None and n_ws:
             out = contact.evaluate(start, q[cols], QDb[r][cols])
-            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = (out["Qz"] + constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN), out["Y"], out["xi"],
-                                                    out["eta"], out["y_rel"])
+            Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
+            if rigid:
+                Lb[r] += constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN)
             if np.abs(YRb[r]).max() > clearance:
                 state["stop"] = ("diverged", f"wheelset beyond the flange clearance ({clearance * 1e3:.1f} mm) at t = {start:.3f} s: "
                                              f"lateral {np.abs(YRb[r]).max() * 1e3:.1f} mm relative to the track")
@@ -242,6 +263,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     old = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)} if main else {}
     printing = exu.config.printToConsole
     exu.config.printToConsole = False
+    trolleys.place(0.0)
     start = _time.perf_counter()
     try:
         try:
@@ -250,6 +272,7 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
             ok = False
     finally:
         wall = _time.perf_counter() - start
+        trolleys.place(0.0)  # the model at rest again (static solves, linearisation)
         exu.config.printToConsole = printing
         for sig, handler in old.items():
             signal.signal(sig, handler)
