@@ -77,6 +77,7 @@ SCENARIO_FILES = {
     "vfile_dir.toml": b'format = 1\n[vehicle]\nfile = "adir"\n[run]\nmodel = "multibody"\n',
     "vfile_key.toml": b'format = 1\n[vehicle]\nfile = "vehicle_ok.toml"\nm_c = "30 t"\n[run]\nmodel = "multibody"\n',
     "vfile_ok.toml": b'format = 1\n[vehicle]\nfile = "vehicle_ok.toml"\n',
+    "vfile_profiles.toml": b'format = 1\n[vehicle]\nfile = "vehicle_ok.toml"\n[wheel_rail]\ncontact = "profiles"\n',
     # designed track (vehicle_mbs/track/design.py)
     "sections_kind.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "spiral"\nlength = "100 m"\n',
     "sections_radius.toml": b'format = 1\n[run]\nmodel = "multibody"\n[[track.sections]]\nkind = "curve"\nlength = "400 m"\n'
@@ -191,7 +192,7 @@ def _scenario_cases():
         ("run", "vfile_dir.toml", "adir"),
         ("run", "vfile_key.toml", "vehicle.m_c"),
         ("modes", "vfile_ok.toml", "vehicle.file"),
-        ("run", "vfile_ok.toml", "vehicle.file"),
+        ("run", "vfile_profiles.toml", "vehicle.file"),  # run.model = 'auto' on the profiles: the lateral model
         ("crosscheck", "vfile_ok.toml", "vehicle.file"),
         ("modes", "adir", "adir"),
     ]

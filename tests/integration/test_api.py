@@ -55,8 +55,10 @@ def test_simulate_equals_the_run_file(tmp_path, monkeypatch):
     with xarray.open_dataset(path, engine="h5netcdf") as file:
         assert set(ds.variables) == set(file.variables) and ds.sizes == file.sizes and ds.sizes["time"] == 60
         for name in file.variables:
-            assert ds[name].dims == file[name].dims and ds[name].attrs == file[name].attrs, name
-            assert np.array_equal(ds[name].values, file[name].values), name
+            a, b = ds[name].attrs, file[name].attrs  # values may be arrays (a limit per wheel)
+            assert ds[name].dims == file[name].dims and set(a) == set(b), name
+            assert all(np.array_equal(a[k], b[k]) for k in a), name
+            assert np.array_equal(ds[name].values, file[name].values, equal_nan=ds[name].dtype.kind == "f"), name
         assert set(ds.attrs) == set(file.attrs)
         assert {k: v for k, v in ds.attrs.items() if k not in STAMPS} == {k: v for k, v in file.attrs.items() if k not in STAMPS}
 

@@ -256,7 +256,8 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     mbs.SetPreStepUserFunction(pre_step)
 
     def on_signal(signum, frame):
-        state["stop"] = ("interrupted", f"interrupted by {signal.Signals(signum).name}")
+        state["stop"] = ("interrupted", "interrupted by the user (Ctrl-C)" if signum == signal.SIGINT
+                         else f"terminated by signal {signal.Signals(signum).name}")  # the lateral model's words
         state["signal"] = signum
 
     main = threading.current_thread() is threading.main_thread()
