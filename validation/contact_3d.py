@@ -42,9 +42,8 @@ from vehicle_mbs.contact.geometry import static_wheel_load, table_from_scenario
 from vehicle_mbs.linear.assembly import LinearModel
 from vehicle_mbs.linear.stability import critical_speed
 from vehicle_mbs.multibody.builder import FULL
-from vehicle_mbs.multibody import profile_kernel as pk
 from vehicle_mbs.multibody.crosscheck import build_scenario, critical_speed_3d, hunting_3d
-from vehicle_mbs.multibody.profile_contact import ProfileContact, kernel_table, tangent_table
+from vehicle_mbs.multibody.profile_contact import ProfileContact, centre_geometry, tangent_table
 from vehicle_mbs.multibody.simulate import set_scenario_track, simulate
 from vehicle_mbs.scenario import load_scenario
 
@@ -80,23 +79,11 @@ def force_balance(sc) -> tuple[list, bool]:
     return lines, ok
 
 
-def _quasi_elastic_slopes(table) -> dict:
-    """Centre values and central slopes of the kernel's tread points (profile_contact.kernel_table)."""
-    tab = kernel_table(table)
-    i, h = table.y.size // 2, float(table.y[1] - table.y[0])
-    col = {name: 1 + pk.POINT.index(name) for name in ("r", "sin", "cos")}
-    r = tab[:, :, col["r"]]
-    delta = np.arctan2(tab[:, :, col["sin"]], tab[:, :, col["cos"]])
-    d = lambda x: (x[i + 1] - x[i - 1]) / (2 * h)  # noqa: E731
-    return {"conicity": float(d(r[0] - r[1]) / 2), "contact_angle": float(d(delta[0] - delta[1]) / 2), "r0": float(r[0, i]),
-            "delta0": float(delta[0, i])}
-
-
 def centre(sc) -> tuple[list, bool]:
     table = table_from_scenario(sc)
     tangent = tangent_table(table)
     slopes = table.derivatives(0.0)
-    quasi = _quasi_elastic_slopes(table)
+    quasi = centre_geometry(table)
     lam_t = quasi["conicity"]
     lam_3 = float(table.conicity([3e-3])[0])
     lm = LinearModel.from_scenario(sc)

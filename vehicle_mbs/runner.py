@@ -141,12 +141,15 @@ class MultibodyRun:
     summary: dict | None
 
 
-def multibody_run(scenario, progress: bool = False, open_trace=None) -> MultibodyRun:
+def multibody_run(scenario, progress: bool = False, open_trace=None, excitation_end: float | None = None) -> MultibodyRun:
     """The 3-D vehicle (run.physics) over the scenario's run, with its signals, the acceptance
     quantities (analysis.acceptance_run; with elastic normal contact, which resolves the static wheel
     loads) and the summary. With open_trace(labels, spec, dims, late) -> an open results.trace.TraceWriter,
     the samples are streamed to it block by block as the run goes (memory stays flat but for the
-    KEPT signals) and the acceptance quantities written at the end (`late`); without, all stay in memory."""
+    KEPT signals) and the acceptance quantities written at the end (`late`); without, all stay in memory.
+    excitation_end [s]: the irregularity ends at the distance run.speed * excitation_end from the
+    leading wheelset's start (faded out before it, multibody.track.laid; the trailing wheelsets leave
+    it later by their distance behind), None: irregular all along."""
     from .analysis.acceptance_run import trace_signals, trace_spec
     from .multibody import signals as signals_3d
     from .multibody.builder import STROKE_MASS
@@ -157,7 +160,7 @@ def multibody_run(scenario, progress: bool = False, open_trace=None) -> Multibod
     p, wr, run = scenario.vehicle.params, scenario.wheel_rail, scenario.run
     model = build_scenario(scenario, PHYSICS[run.physics], stroke_mass=STROKE_MASS)
     static_load = signals_3d.static_wheel_loads(model)  # on the design track, before the irregularity is set
-    set_scenario_track(model, scenario, run.duration)
+    set_scenario_track(model, scenario, run.duration, None if excitation_end is None else run.speed * excitation_end)
     spec, dims = signals_3d.spec(model)
     acceptance = acceptance_inputs(scenario, static_load) if "wheel_load" in spec else None
     late = {}
@@ -212,7 +215,7 @@ def multibody_run(scenario, progress: bool = False, open_trace=None) -> Multibod
 RECORD_SAMPLES = ("time", "q", "qd", "qdd", "wheel_load", "wheel_lateral_force", "creepage_longitudinal", "creepage_lateral", "wheelset_y_rel")
 
 
-def _multibody_run(scenario, path, attrs, progress):
+def _multibody_run(scenario, path, attrs, progress, excitation_end: float | None = None):
     """multibody_run streamed to the trace `path`, the summary in the root attribute `summary` (JSON):
     (writer, status, message, result with wall_time and real_time_factor, signal number or None, summary)."""
     state = {}
@@ -223,7 +226,7 @@ def _multibody_run(scenario, path, attrs, progress):
         return state["writer"].open()
 
     try:
-        r = multibody_run(scenario, progress, open_trace)
+        r = multibody_run(scenario, progress, open_trace, excitation_end)
     except BaseException as exc:
         if "writer" in state:
             state["writer"].__exit__(type(exc), exc, exc.__traceback__)
@@ -247,9 +250,7 @@ def write_trace(scenario, path, progress: bool = True, excitation_end: float | N
     None, signal number or None, summary or None)."""
     attrs = {**trace_attributes(scenario), "excitation_end_s": excitation_end}
     if scenario.time_domain_model == "multibody":
-        if excitation_end is not None:
-            raise ValueError("excitation_end is not available on the 3-D vehicle")
-        return _multibody_run(scenario, path, attrs, progress)
+        return _multibody_run(scenario, path, attrs, progress, excitation_end)
     layout = build_layout(scenario.vehicle.params, scenario.yaw_damper.model)
     spec, dims = Signals.for_layout(layout, scenario.vehicle.params)
     status, message, result, signum = "complete", "", None, None

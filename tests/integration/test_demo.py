@@ -26,18 +26,22 @@ def test_short_demo_summarises_and_draws(tmp_path, capsys):
     code, r = demo(tmp_path, capsys, "run.duration=3 s")
     assert code == 0 and r["run"]["status"] == "complete" and r["excitation_s"] is None
     assert r["profiles"]["creep"] == "shen-hedrick-elkins" and "does not saturate" in r["profiles"]["creep_note"]
-    assert r["profiles"]["conicity_centre"] == pytest.approx(0.111, abs=0.002)  # validation/bifurcation.md: 0.111
+    # the quasi-elastic tread points' tangent conicity at the centre (validation/contact_3d.md: 0.1428)
+    assert r["profiles"]["conicity_centre"] == pytest.approx(0.1428, abs=0.001)
+    assert "y_over_q" in r["run"]["acceptance"]  # the 3-D vehicle's per-wheel forces: the run was on it
     assert r["en14363_ideal_track"] is None and "en14363" in r["run"]["not_assessed"]
     assert matplotlib.image.imread(tmp_path / "demo.png").shape[0] > 300
 
 
 @pytest.mark.slow
-def test_demo_settles_on_the_limit_cycle(tmp_path, capsys):
-    """The full demo: 5 s of irregular track start hunting that persists on the ideal track.
-    Reference: validation/bifurcation.md, configuration 3 at 350 km/h, constant speed after a large
-    kick: 1.104 mm; the linear hunting frequency at 350 km/h is 5.89 Hz (conicity 0.3)."""
+def test_full_demo_decays_below_the_3d_fold(tmp_path, capsys):
+    """The full demo on the 3-D vehicle at 350 km/h: 5 s of irregular track, then ideal track, where
+    the motion decays (no limit cycle): the 3-D model's fold on these profiles (configuration 1) is
+    387.8-389.3 km/h (validation/bifurcation_3d.md) and its linear critical speed there 417.9 km/h
+    (configuration 3, this demo's); the frame stays far below the EN 14363 limit. (The lateral model
+    on the rigid contact table hunted here at 1.1 mm, 5.9 Hz: README, note on the default scenario.)"""
     code, r = demo(tmp_path, capsys)
-    c = r["limit_cycle"]
-    assert code == 0 and c is not None
-    assert c["amplitude_m"] == pytest.approx(1.1e-3, rel=0.1) and c["frequency_hz"] == pytest.approx(5.9, abs=0.3)
-    assert r["en14363_ideal_track"]["max_rms_m_per_s2"] < r["en14363_ideal_track"]["limit_m_per_s2"]
+    assert code == 0 and r["run"]["status"] == "complete" and r["excitation_s"] == 5.0
+    assert r["limit_cycle"] is None and r["run"]["hunting"]["growth_rate_per_s"] < 0
+    assert r["profiles"]["linear_critical_speed_centre_kmh"] == pytest.approx(417.9, abs=1.0)
+    assert r["en14363_ideal_track"]["max_rms_m_per_s2"] < 0.5 * r["en14363_ideal_track"]["limit_m_per_s2"]

@@ -74,3 +74,22 @@ def test_interruption_at_0_3_s(tmp_path, capsys, monkeypatch):
     assert code == 130 and text.startswith("run interrupted: interrupted by the user (Ctrl-C)")
     assert trace.status == "interrupted" and 0.29 <= trace["time"][-1] < 0.35
     assert "partial" in text or "not assessed" in text
+
+
+def test_irregular_stretch_ends_on_the_3d_vehicle(tmp_path):
+    """run_to_file(excitation_end=1 s) on the 3-D vehicle: the irregularity under the leading wheelset
+    ends at V * 1 s (faded out over the last V * FADE_OUT metres before it), ideal track after."""
+    import numpy as np
+
+    from vehicle_mbs.multibody.track import FADE_OUT
+    from vehicle_mbs.runner import run_to_file
+    from vehicle_mbs.scenario import load_scenario
+
+    sc = load_scenario("paper_350kmh", ["run.model=multibody", "run.duration=1.6 s", "run.speed=200 km/h", "run.step=4 ms"])
+    out = tmp_path / "stretch.h5"
+    summary = run_to_file(sc, out, progress=False, excitation_end=1.0)
+    assert summary["status"] == "complete"
+    tr = read_trace(out)
+    t, a = np.asarray(tr["time"]), np.asarray(tr["track_alignment"])
+    assert np.abs(a[t < 1.0 - FADE_OUT]).max() > 1e-4  # irregular before the fade-out
+    assert np.all(a[t > 1.0 + 0.01] == 0.0)  # the leading wheelset's start is s = 0: ideal track beyond V * 1 s

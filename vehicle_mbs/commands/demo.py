@@ -2,13 +2,15 @@
 wheels, next to the linear prediction.
 
 1. The linear (eigen) model of the scenario: hunting mode at the scenario speed, critical speed.
-2. A time-domain run on the real profiles (wheel_rail.contact = 'profiles', the scenario's wheel
-   and rail profiles, its creep law if that saturates, else Shen-Hedrick-Elkins) over EXCITATION
-   seconds of the scenario's irregular track followed by ideal track (the practice of simulated
-   stability assessment): hunting started by the track persists as a limit cycle, or decays.
+2. A time-domain run of the 3-D vehicle (full physics) on the real profiles (wheel_rail.contact =
+   'profiles', the scenario's wheel and rail profiles, its creep law if that saturates, else
+   Shen-Hedrick-Elkins) over EXCITATION seconds of the scenario's irregular track followed by ideal
+   track (the practice of simulated stability assessment): hunting started by the track persists
+   as a limit cycle, or decays.
 3. Limit-cycle amplitude [m] and frequency [Hz] of the leading wheelset, the equivalent conicity
-   of the profiles at that amplitude and the linear critical speed at the profiles' centred
-   conicity; the EN 14363 sliding rms of the frame acceleration on the ideal track.
+   of the profiles at that amplitude, the tangent conicity of the contact at the centre and the 3-D
+   model's linear critical speed there; the EN 14363 sliding rms of the frame acceleration on the
+   ideal track.
 4. One figure (plots/hunting.py) to OUTPUT_DIR/demo.png (--plot), the trace to OUTPUT_DIR/demo.h5 (-o).
 """
 
@@ -79,8 +81,11 @@ def en14363_curve(trace, speed: float, bogie_mass: float, f0: float | None, star
 
 def run(args, scenario) -> dict:
     from ..analysis.summary import SETTLE
-    from ..mbs.bifurcation import linear_critical_speed, on_profiles
-    from ..mbs.nonlinear_contact import profile_table
+    from ..contact.geometry import table_from_scenario
+    from ..mbs.bifurcation import on_profiles
+    from ..multibody.builder import FULL
+    from ..multibody.crosscheck import critical_speed_3d
+    from ..multibody.profile_contact import centre_geometry
     from ..plots.hunting import plot_hunting
     from ..results.trace import TraceWriteError, read_trace
     from ..runner import run_to_file
@@ -89,10 +94,11 @@ def run(args, scenario) -> dict:
     trace_path = args.output
     linear = linear_prediction(scenario)
     sc, creep_note = on_profiles(scenario)
+    sc = sc.with_changes(run={"model": "multibody", "physics": "full"})
     wr = sc.wheel_rail
-    tab = profile_table(sc)
-    lam0 = float(tab.linear_equivalent()["conicity"])
-    v_lin0 = linear_critical_speed(sc, lam0)
+    table = table_from_scenario(sc)
+    lam0 = centre_geometry(table)["conicity"]
+    v_lin0 = critical_speed_3d(sc, FULL)
     excitation = EXCITATION if sc.track.irregularity != "none" and EXCITATION < sc.run.duration else None
     try:
         summary = run_to_file(sc, trace_path, progress=not args.no_progress, excitation_end=excitation)
@@ -103,7 +109,7 @@ def run(args, scenario) -> dict:
     if h is not None and h["limit_cycle"]:
         a = h["limit_cycle_amplitude_m"]
         cycle = {"amplitude_m": a, "frequency_hz": h["frequency_hz"],
-                 "equivalent_conicity": float(tab.table.conicity([a])[0]) if 0 < a <= tab.table.y[-1] else None}
+                 "equivalent_conicity": float(table.conicity([a])[0]) if 0 < a <= table.y[-1] else None}
     profiles = {"creep_note": creep_note, "wheel": wr.wheel_profile, "rail": wr.rail_profile, "rail_inclination": wr.rail_inclination, "creep": wr.creep,
                 "friction": wr.friction, "conicity_centre": lam0,
                 "linear_critical_speed_centre_kmh": None if v_lin0 is None else round(v_lin0 * 3.6, 1)}
@@ -136,7 +142,7 @@ def _linear_text(r: dict) -> str:
              f"{r['scenario']['speed_kmh']:.0f} km/h; " + (f"critical speed {cs['critical_speed_kmh']:.0f} km/h ({cs['frequency_hz']:.2f} Hz)"
                                                          if cs["critical_speed_kmh"] else "stable")]
     if p["linear_critical_speed_centre_kmh"] is not None:
-        lines.append(f"linear model at the profiles' centred conicity {p['conicity_centre']:.3f}: critical speed "
+        lines.append(f"3-D model linearised at the profiles' centre (tangent conicity {p['conicity_centre']:.3f}): critical speed "
                      f"{p['linear_critical_speed_centre_kmh']:.0f} km/h")
     c = r["limit_cycle"]
     if c is not None and c["equivalent_conicity"] is not None:
@@ -158,8 +164,8 @@ def render(r: dict) -> str:
                                       if cs["critical_speed_kmh"] else f"stable up to {cs['searched_up_to_kmh']:.0f} km/h"))
     v0 = p["linear_critical_speed_centre_kmh"]
     lines += ["", f"real profiles  {p['wheel'].upper()}/{p['rail'].upper()} 1:{1 / p['rail_inclination']:.0f}, {p['creep']} creep, "
-                  f"friction {p['friction']:g}; centred conicity {p['conicity_centre']:.3f}"
-                  + (f", linear critical speed there {v0:.1f} km/h" if v0 is not None else ""),
+                  f"friction {p['friction']:g}; tangent conicity at the centre {p['conicity_centre']:.3f}"
+                  + (f", 3-D linear critical speed there {v0:.1f} km/h" if v0 is not None else ", 3-D model linearly stable there"),
               *([f"               {p['creep_note']}"] if p["creep_note"] else []),
               "               " + (f"{r['excitation_s']:g} s of irregular track, then ideal track" if r["excitation_s"]
                                    else "excitation: the scenario's track and kick all along")]

@@ -117,6 +117,23 @@ def kernel_table(table) -> np.ndarray:
     return np.ascontiguousarray(out)
 
 
+def centre_geometry(table) -> dict:
+    """The kernel's tread points at the centre (`kernel_table`, central slopes over one table step):
+    tangent conicity (r_L - r_R)' / 2 [-], contact-angle slope (delta_L - delta_R)' / 2 [rad/m], the
+    rolling radius r0 [m] and contact angle delta0 [rad] of the left wheel."""
+    tab = kernel_table(table)
+    i, h = table.y.size // 2, float(table.y[1] - table.y[0])
+    col = {name: 1 + pk.POINT.index(name) for name in ("r", "sin", "cos")}
+    r = tab[:, :, col["r"]]
+    delta = np.arctan2(tab[:, :, col["sin"]], tab[:, :, col["cos"]])
+
+    def slope(x):
+        return (x[i + 1] - x[i - 1]) / (2 * h)
+
+    return {"conicity": float(slope(r[0] - r[1]) / 2), "contact_angle": float(slope(delta[0] - delta[1]) / 2), "r0": float(r[0, i]),
+            "delta0": float(delta[0, i])}
+
+
 _POSITIVE = ("N", "a", "b", "kh", "C11", "C22", "C23", "a2", "b2", "kh2")
 
 
