@@ -157,3 +157,138 @@ def test_the_wheelset_spins_freely_even_on_its_flange(sc):
         assert abs(out["Q"][0, 4]) <= 1e-9 * scale
         r = [st.r_L, st.r_R, st.r2_L, st.r2_R]
         assert SPEED / max(r) <= out["Omega"][0] <= SPEED / min(r)
+
+
+SWITCHES = {"static normal load": {"normal_load": "static"}, "gravitational stiffness off": {"gravitational_stiffness": False},
+            "nominal contact position": {"contact_position": "nominal"}}
+
+
+def _switched(sc, **switches):
+    """The `contact` fixture's wheelset with the given switches (ProfileContact keywords)."""
+    c = ProfileContact([[0.0, 0.0, 0.43]], table_from_scenario(sc), "shen-hedrick-elkins", 0.35, [1200.0], SPEED, **switches)
+    for side in (0, 1):
+        c.set_static_load(0, side, 65e3)
+    return c
+
+
+def _rigid_pose(sc, y):
+    """q, qd of the wheelset shifted by y [m] at the rigid table's rise and roll (both treads loaded)."""
+    st = table_from_scenario(sc).at(y)
+    return _state(y=y, z=st.z_w, phi=st.phi_w)
+
+
+@pytest.mark.parametrize("name", SWITCHES)
+def test_mirror_symmetry_holds_with_each_switch(sc, name):
+    """As test_mirrored_state_gives_mirrored_forces, with one term switched (rel. 1e-9)."""
+    c = _switched(sc, **SWITCHES[name])
+    rng = np.random.default_rng(5)
+    flip = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+    for _ in range(10):
+        q, qd = _state(y=rng.uniform(-6e-3, 6e-3), z=rng.uniform(-3e-5, 3e-5), phi=rng.uniform(-2e-3, 2e-3),
+                       psi=rng.uniform(-3e-3, 3e-3), vy=rng.uniform(-0.1, 0.1), vpsi=rng.uniform(-0.05, 0.05))
+        a, b = c.evaluate(0.0, q, qd), c.evaluate(0.0, q * flip, qd * flip)
+        assert np.abs(b["Q"][0] - flip * a["Q"][0]).max() <= 1e-9 * np.abs(a["Q"]).max()
+        assert np.allclose(b["Qz"][0], a["Qz"][0][::-1], rtol=1e-9, atol=1e-6)
+
+
+def test_static_normal_load_is_the_dynamic_one_at_the_static_position(sc, contact):
+    """normal_load 'static': at the centred reference position each wheel's normal forces carry its
+    static load, so the forces are those of the dynamic contact (to 1e-9 of the wheel load, with the spin
+    creep forces of the centred treads acting). On a rolled wheelset the normal forces stay dynamic (N_A equal) while
+    a saturated creep force is mu Q0 / cos(delta) on both wheels (the static load along the normal),
+    not mu N."""
+    static = _switched(sc, normal_load="static")
+    centred = _state()
+    a, b = contact.evaluate(0.0, *centred), static.evaluate(0.0, *centred)
+    assert np.abs(a["Fy"]).max() > 100.0
+    for key in ("Q", "Qz", "Y", "Fx", "Fy"):
+        np.testing.assert_allclose(b[key], a[key], rtol=1e-9, atol=1e-9 * 65e3)
+    rolled = _state(phi=3e-5, vy=0.5)
+    a, b = contact.evaluate(0.0, *rolled), static.evaluate(0.0, *rolled)
+    np.testing.assert_array_equal(b["N_A"], a["N_A"])
+    assert abs(a["N_A"][0, 0] - a["N_A"][0, 1]) > 0.1 * a["N_A"].mean() and a["N_B"].max() == 0.0
+    np.testing.assert_allclose(np.hypot(b["Fx"], b["Fy"])[0], 0.35 * 65e3 / np.cos(b["delta"][0]), rtol=1e-3)
+    np.testing.assert_allclose(np.hypot(a["Fx"], a["Fy"])[0], 0.35 * a["N_A"][0], rtol=1e-3)
+
+
+def test_without_gravitational_stiffness_the_lateral_force_is_the_creep_force(sc, contact):
+    """gravitational_stiffness False, wheelset shifted by 3 mm (tread contact only): each wheel's Y is
+    its creep force's lateral component F_eta cos(delta) (rel. 1e-12); with it, Y has in addition
+    the normal force's -sigma N sin(delta) (rel. 1e-9), the gravitational stiffness."""
+    off = _switched(sc, gravitational_stiffness=False)
+    q, qd = _rigid_pose(sc, 3e-3)
+    qd[1] = 0.01
+    a, b = contact.evaluate(0.0, q, qd), off.evaluate(0.0, q, qd)
+    assert b["N_B"].max() == 0.0 and b["N_A"].min() > 30e3
+    np.testing.assert_allclose(b["Y"][0], b["Fy"][0] * np.cos(b["delta"][0]), rtol=1e-12)
+    sigma = np.array([1.0, -1.0])
+    gravitational = -sigma * a["N_A"][0] * np.sin(a["delta"][0])
+    np.testing.assert_allclose(a["Y"][0], a["Fy"][0] * np.cos(a["delta"][0]) + gravitational, rtol=1e-9)
+    assert np.abs(gravitational).min() > 0.1 * np.abs(a["Y"][0] - gravitational).max()
+
+
+def test_nominal_contact_position_levers_and_velocities(sc):
+    """contact_position 'nominal', wheelset shifted by 3 mm at the rise and roll phi at which both
+    treads carry their static load (ProfileContact.kick_pose), gyroscopic moment off: the roll and yaw
+    moments are those of each wheel's forces (Fx, Y, Qz) at the centred tread point (yc0, zc0) of
+    contact.quasi_elastic rolled by phi, rho = R_x(phi) (0, yc0, zc0) (rel. 1e-9), and a roll rate
+    phi' changes the lateral creepage by phi' (-rho_z cos(delta) + sigma rho_y sin(delta)) / V
+    (rel. 1e-9); at the actual (moving) point it does not (it differs by more than 1e-4)."""
+    from vehicle_mbs.contact.quasi_elastic import points
+
+    table = table_from_scenario(sc)
+    i0 = table.y.size // 2
+    nominal = np.array([[points(table)[(side, "tread")][c][i0] for c in ("yc", "zc")] for side in "LR"])
+    assert table["phi_w"][i0] == 0.0
+    args = ([[0.0, 0.0, 0.43]], table, "shen-hedrick-elkins", 0.35, [1200.0], SPEED)
+    c = ProfileContact(*args, gyroscopic=False, contact_position="nominal")
+    actual = ProfileContact(*args, gyroscopic=False)
+    for x in (c, actual):
+        for side in (0, 1):
+            x.set_static_load(0, side, 65e3)
+    y = 3e-3
+    dz, phi = c.kick_pose(0, y)
+    q, qd = _state(y=y, z=dz, phi=phi, vy=0.01, vpsi=0.02)
+    out = c.evaluate(0.0, q, qd)
+    assert out["N_A"].min() > 30e3 and out["N_B"].max() == 0.0
+    cs, sn = np.cos(phi), np.sin(phi)
+    rho_y, rho_z = cs * nominal[:, 0] - sn * nominal[:, 1], sn * nominal[:, 0] + cs * nominal[:, 1]
+    Fx, Fy, Fz = out["Fx"][0], out["Y"][0], out["Qz"][0]
+    M = np.array([np.sum(rho_y * Fz - rho_z * Fy), np.sum(rho_z * Fx), np.sum(-rho_y * Fx)])
+    roll_yaw = np.array([M[0], -sn * M[1] + cs * M[2]])  # G^T M of the Rxyz angles (roll only)
+    np.testing.assert_allclose(out["Q"][0, [3, 5]], roll_yaw, rtol=1e-9)
+    sigma = np.array([1.0, -1.0])
+    rate = 0.05
+    for x, expect_match in ((c, True), (actual, False)):
+        qr = qd.copy()
+        qr[3] = rate
+        a, b = x.evaluate(0.0, q, qd), x.evaluate(0.0, q, qr)
+        d = b["delta"][0]
+        expected = rate * (-rho_z * np.cos(d) + sigma * rho_y * np.sin(d)) / SPEED
+        error = np.abs((b["eta"][0] - a["eta"][0]) / expected - 1.0).max()
+        assert error < 1e-9 if expect_match else error > 1e-4
+
+
+def test_profile_only_switches_are_refused_on_conicity_contact_and_bad_values_named(sc):
+    from vehicle_mbs.multibody.builder import Physics, build
+    from vehicle_mbs.multibody.crosscheck import description_of
+
+    with pytest.raises(ValueError, match="normal_load"):
+        build(description_of(sc), SPEED, 0.2, physics=Physics(normal_load="static"))
+    with pytest.raises(ValueError, match="contact_position 'centre' is not one of actual, nominal"):
+        _switched(sc, contact_position="centre")
+
+
+def test_the_switches_reach_the_contact_and_the_wheels_still_carry_the_weight(sc):
+    """build_scenario with all three switched: the contact's flags are set, and at the static
+    equilibrium the wheel loads (dynamic normal forces) still sum to the weight (rel. 1e-6)."""
+    from vehicle_mbs.multibody.builder import Physics
+
+    model = build_scenario(sc, Physics(normal_load="static", gravitational_stiffness=False, contact_position="nominal"), SPEED)
+    assert model.contact.flags.tolist() == [1, 1, 1]
+    q = np.asarray(model.mbs.systemData.GetODE2Coordinates())
+    qd = np.asarray(model.mbs.systemData.GetODE2Coordinates_t())
+    cols = model.state["contact_columns"]
+    out = model.contact.evaluate(0.0, q[cols], qd[cols])
+    weight = 8 * static_wheel_load(sc.vehicle.params)
+    assert abs(out["Qz"].sum() - weight) / weight < 1e-6

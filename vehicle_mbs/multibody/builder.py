@@ -63,6 +63,13 @@ class Physics:
     stiffness k_r per wheel); gyroscopic: the wheelsets' spin gyroscopic moment; roll_creepage: the
     wheelset's roll rate in the contact points' velocity (only felt when the roll is free); spin:
     the spin creepage's share of the creep forces on profile contact (False: Kalker's f23 = 0).
+    On profile contact only (profile_contact module docstring, "Switches"): normal_load 'dynamic'
+    (the creep law sees each point's normal force) or 'static' (it sees the wheel's static load,
+    shared between its points as the normal forces are; the normal forces stay dynamic);
+    gravitational_stiffness: the lateral component of the tread's normal force (False: dropped, its
+    vertical one kept); contact_position 'actual' (forces and creepage velocities at the moving
+    contact points) or 'nominal' (at the centred tread point, the rolling radius still the moving
+    point's).
     """
 
     gravity: bool = True
@@ -70,15 +77,25 @@ class Physics:
     gyroscopic: bool = True
     roll_creepage: bool = True
     spin: bool = True
+    normal_load: str = "dynamic"
+    gravitational_stiffness: bool = True
+    contact_position: str = "actual"
 
     def as_dict(self) -> dict:
         return {"gravity": self.gravity, "normal": self.normal, "gyroscopic": self.gyroscopic, "roll_creepage": self.roll_creepage,
-                "spin": self.spin}
+                "spin": self.spin, "normal_load": self.normal_load, "gravitational_stiffness": self.gravitational_stiffness,
+                "contact_position": self.contact_position}
+
+    def profile_only(self) -> list[str]:
+        """Names of the switches set away from the full physics that only profile contact has."""
+        return [name for name in PROFILE_SWITCHES if getattr(self, name) != getattr(FULL, name)]
 
 
 #: The paper's assumptions (section 3.1): no gravity effects, rigid normal contact, no gyroscopic moment.
 PAPER = Physics(gravity=False, normal="rigid", gyroscopic=False)
 FULL = Physics()
+#: Physics switches only the profile contact has
+PROFILE_SWITCHES = ("spin", "normal_load", "gravitational_stiffness", "contact_position")
 
 
 @dataclass
@@ -113,6 +130,8 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     `speed`; else `speed` must be its V(0), the bodies' initial velocity)."""
     if profiles is not None and physics.normal != "elastic":
         raise ValueError(f"profile contact has elastic (Hertz) normal contact only, not {physics.normal!r}")
+    if profiles is None and physics.profile_only():
+        raise ValueError(f"physics switches {', '.join(physics.profile_only())} act on profile contact only")
     if motion is not None and abs(motion(0.0) - speed) > 1e-9 * max(1.0, abs(speed)):
         raise ValueError(f"speed {speed} m/s is not the speed law's V(0) = {motion(0.0)} m/s")
     start = time.perf_counter()
@@ -207,7 +226,8 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         refs = [bodies[w.body].cg for w in ws]
         if profiles is not None:
             contact = ProfileContact(refs, profiles.table, profiles.creep, profiles.friction, [w.spin_inertia for w in ws], speed,
-                                     physics.gyroscopic, physics.spin)
+                                     physics.gyroscopic, physics.spin, physics.normal_load, physics.gravitational_stiffness,
+                                     physics.contact_position)
         else:
             contact = ConicityContact(refs, [w.r0 for w in ws], [w.l0 for w in ws], [w.f_xi for w in ws], [w.f_eta for w in ws],
                                       [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r, physics.gyroscopic,

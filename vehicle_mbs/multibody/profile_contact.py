@@ -43,6 +43,26 @@ lateral shift y, rise dz from its reference height, roll phi and yaw psi relativ
 - the forces F_x e_x + F_eta t + N n act at the contact point; the wheelset gets their sum and
   their moments about its centre; plus the spin's gyroscopic moment -I_y Omega (omega x e).
 
+Switches (one term of the full physics at a time, for the bifurcation study; builder.Physics
+carries them, the kernel gets them as its `flags`; the defaults are the full physics above):
+
+- normal_load 'dynamic' or 'static': with 'static' the creep law (f11, f22 ~ N^(2/3), f23 ~ N, the
+  ellipse ratio's N and the friction limit mu N) and the free-rolling spin see N_j Q0 / Q_w instead
+  of N_j, Q0 the wheel's static load (`set_static_load`) and Q_w = sum_j N_j cos(delta_j) the
+  normal forces' vertical part: the wheel's static load, shared between its tread and flange
+  points as the dynamic contact shares them. The normal forces themselves stay dynamic (they carry
+  the vehicle). The lateral model's assumption (mbs.nonlinear_contact: N = Q / cos(delta));
+- gravitational_stiffness True or False: False drops the lateral (track-plane) component
+  -sigma N sin(delta) of the tread point's normal force and keeps its vertical one N cos(delta),
+  as the lateral model's `gravity=False` does; the flange point's normal force stays whole (it is
+  the flange's guidance, the lateral model's flange spring, which `gravity=False` keeps too);
+- contact_position 'actual' or 'nominal': with 'nominal' the forces of both points of a wheel act
+  at its nominal contact point, the tread point of the centred row (u = 0), fixed on the wheelset,
+  and the rigid-body part v + omega x rho of the contact points' velocity is taken there; the spin's
+  circumferential velocity Omega e_y x rho stays the moving point's (its rolling radius: the
+  rolling-radius difference, the conicity, stays in the longitudinal creepage, as the lateral
+  model's xi = 1 - r / r_c does).
+
 Outputs per wheel: Y, Q [N] (lateral and vertical force on the wheel from the rail, track frame),
 N of both points [N], creepages and forces of the point with the larger N, its lateral position
 yc [m], contact angle delta [rad] and position on the wheel profile sw [m], y and psi of the
@@ -70,6 +90,10 @@ NAMES = {"Y": "Y", "Q": "Qz", "N_A": "N_A", "N_B": "N_B", "xi": "xi", "eta": "et
 #: relative step of the compiled forward differences of `ProfileContact.jacobian` (Exudyn's default
 #: numerical differentiation uses 1e-7 of max(|x|, 0.01) likewise)
 JACOBIAN_EPSILON = 1e-7
+#: normal_load switch: the creep law sees the dynamic normal forces or the wheel's static load
+NORMAL_LOADS = ("dynamic", "static")
+#: contact_position switch: forces and creepage velocities at the moving point or the nominal one
+POSITIONS = ("actual", "nominal")
 #: Per-wheel trace signals from `evaluate` (multibody.signals): name -> (evaluate key, units, long name)
 SIGNALS = {
     "contact_position": ("sw", "m", "lateral position of the contact on the wheel profile (load centroid of the point with the larger "
@@ -163,15 +187,19 @@ class ProfileContact:
     ContactTable of the profile set; creep: a name of profile_kernel.LAW_CODES; friction mu [-];
     spin_inertia [kg m^2] per wheelset; speed [m/s]; gyroscopic: the spin's gyroscopic moment;
     spin: the spin creepage's share of the creep forces (False: f23 = 0 at every point, for
-    switching the term off). The track is set by `set_track`; the static approach of each wheel
-    by `set_static_load`.
+    switching the term off); normal_load, gravitational_stiffness, contact_position: the switches
+    of `NORMAL_LOADS`, `POSITIONS` (module docstring, "Switches"). The track is set by `set_track`;
+    the static approach and load of each wheel by `set_static_load`.
     """
 
     normal = "elastic"
     signals = SIGNALS
 
     def __init__(self, refs, table, creep: str, friction: float, spin_inertia, speed: float, gyroscopic: bool = True,
-                 spin: bool = True):
+                 spin: bool = True, normal_load: str = "dynamic", gravitational_stiffness: bool = True, contact_position: str = "actual"):
+        for name, value, allowed in (("normal_load", normal_load, NORMAL_LOADS), ("contact_position", contact_position, POSITIONS)):
+            if value not in allowed:
+                raise ValueError(f"{name} {value!r} is not one of {', '.join(allowed)}")
         self.refs = np.asarray(refs, dtype=float)
         self.k = len(self.refs)
         self.table = table
@@ -189,6 +217,10 @@ class ProfileContact:
         self.r_nom = np.full(self.k, 0.5 * (centre[0] + centre[1]))
         self.h0 = self.refs[:, 2].copy()
         self.preload = np.zeros((self.k, 2))  # static vertical approach per wheel [m] (set_static_load)
+        self.static_load = np.zeros((self.k, 2))  # static vertical load per wheel [N] (set_static_load)
+        self.normal_load, self.gravitational_stiffness, self.contact_position = normal_load, bool(gravitational_stiffness), contact_position
+        self.flags = np.array([normal_load == "static", not self.gravitational_stiffness, contact_position == "nominal"], dtype=np.int64)
+        self.nominal = self._nominal_points()
         if self.law == pk.LAW_CODES.index("fastsim"):
             from ..contact.fastsim import fastsim_table
 
@@ -208,9 +240,24 @@ class ProfileContact:
         self._rows = np.ascontiguousarray(track.rows, dtype=float)
         self.s_last = np.full(self.k, np.nan)
 
+    def _nominal_points(self) -> np.ndarray:
+        """(2, 2) [m] per side the nominal contact point: the tread point of the centred row (u = 0),
+        (y, z) in the wheelset frame (rolled back by the rigid roll there, as the kernel does)."""
+        row = np.empty(len(pk.SIDE))
+        out = np.empty((2, 2))
+        o = 1 + pk.POINT.index("yc")
+        for side in (0, 1):
+            pk._row(self.tab, side, self.y0, self.dy, 0.0, row)
+            cw, sw = np.cos(row[0]), np.sin(row[0])
+            yc, zc = row[o], row[o + 1]
+            out[side] = yc * cw + zc * sw, -yc * sw + zc * cw
+        return out
+
     def set_static_load(self, k: int, side: int, load: float) -> None:
         """Static approach of wheel (k, side) [m] such that its points carry the vertical load [N] at
-        the centred reference position (Hertz, both points of the side's row at u = 0)."""
+        the centred reference position (Hertz, both points of the side's row at u = 0); the load is
+        kept as the wheel's static load (normal_load 'static')."""
+        self.static_load[k, side] = load
         row = np.empty(len(pk.SIDE))
         pk._row(self.tab, side, self.y0, self.dy, 0.0, row)
         npt = len(pk.POINT)
@@ -254,7 +301,8 @@ class ProfileContact:
         P, Qf, radii, lr0, dlr, dims = self._fs
         pk.profile_contact(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, t.s0, t.ds, t.s_origin, self.s_last,
                            self.refs, self.tab, self.y0, self.dy, self.h0, self.r_nom, self.preload, self.I_y, self.speed, self.mu,
-                           self.law, P, Qf, radii, lr0, dlr, dims, self.gyroscopic, self._Q, self._wheel)
+                           self.law, P, Qf, radii, lr0, dlr, dims, self.gyroscopic, self.flags, self.static_load, self.nominal, self._Q,
+                           self._wheel)
 
     def evaluate(self, t, q, qd):
         """Per wheelset and wheel (k, 2) the outputs of `NAMES` (module docstring; Qz the wheel load Q [N],
@@ -280,7 +328,8 @@ class ProfileContact:
         P, Qf, radii, lr0, dlr, dims = self._fs
         pk.profile_jacobian(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), self._rows, tr.s0, tr.ds, tr.s_origin, self.s_last,
                             self.refs, self.tab, self.y0, self.dy, self.h0, self.r_nom, self.preload, self.I_y, self.speed, self.mu,
-                            self.law, P, Qf, radii, lr0, dlr, dims, self.gyroscopic, float(f_q), float(f_qd), self._J, self._wheel,
+                            self.law, P, Qf, radii, lr0, dlr, dims, self.gyroscopic, self.flags, self.static_load, self.nominal,
+                            float(f_q), float(f_qd), self._J, self._wheel,
                             JACOBIAN_EPSILON)
         return self._J
 

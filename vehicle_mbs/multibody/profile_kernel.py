@@ -29,6 +29,10 @@ POINT = ("gap", "r", "sin", "cos", "yc", "zc", "kh", "N_ref", "f11", "f22", "f23
 SIDE = ("phi_w",) + tuple(f"{c}_A" for c in POINT) + tuple(f"{c}_B" for c in POINT)
 #: Per-wheel outputs (profile_contact.ProfileContact.evaluate names them).
 OUT = ("Y", "Q", "N_A", "N_B", "xi", "eta", "spin", "Fx", "Feta", "yc", "y_rel", "psi_rel", "delta", "u", "sw", "Omega")
+#: Entries of the kernel's `flags` array (profile_contact.ProfileContact.flags): 1 switches the term
+#: from the full physics (0) to its simplification: the creep law sees the wheel's static load, the
+#: tread's normal force loses its lateral (track-plane) component, forces act at the nominal point.
+FLAGS = ("static_normal_load", "no_gravitational_stiffness", "nominal_position")
 
 
 @njit(cache=True)
@@ -63,23 +67,28 @@ def _row(tab, side, y0, dy, u, out):
 
 @njit(cache=True)
 def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
-                    fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, Qgen, wheel):
+                    fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, flags, Q0, nominal, Qgen, wheel):
     """Generalised forces Qgen (6 k) of k wheelsets and per wheel outputs wheel (k, 2, len(OUT)).
 
     tab (2, n, len(SIDE)): per-side table over shifts y0 + dy i [m]; h0 [m] (k) the centred axle height
     above the rail plane; r_nom [m] (k) the rolling radius of the spin Omega = V / r_nom of a wheelset
     without contact; preload [m] (k, 2) the static vertical approach of each wheel; I_y [kg m^2] (k);
     V [m/s]; mu [-]; law: index into LAW_CODES (FASTSIM table arrays fs_* for law 3); gyro: spin
-    gyroscopic moment. The spin Omega of each wheelset is that of free rolling (`_free_rolling`)."""
+    gyroscopic moment; flags (len(FLAGS)) int: the switched terms; Q0 [N] (k, 2) the static wheel loads
+    (flag static_normal_load); nominal [m] (2, 2) per side the nominal contact point (y, z in the
+    wheelset frame; flag nominal_position). The spin Omega of each wheelset is that of free rolling
+    (`_free_rolling`), with the loads the creep law sees."""
     p, v, R, G, w, a = np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
     O, Rt, d, rel, wt = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     wtt, b, vt, Ft, F, M, t, axle = (np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3),
                                      np.empty(3))
     row = np.empty(tab.shape[2])
     npt = len(POINT)
-    # per point (side, j): N, lever rho (3), velocity without spin (3) and per unit spin (3) in the track frame
-    Np, rho, v0, v1 = np.empty((2, 2)), np.empty((2, 2, 3)), np.empty((2, 2, 3)), np.empty((2, 2, 3))
+    # per point (side, j): N, the load the creep law sees, lever rho (3), velocity without spin (3) and
+    # per unit spin (3) in the track frame
+    Np, Nc, rho, v0, v1 = np.empty((2, 2)), np.empty((2, 2)), np.empty((2, 2, 3)), np.empty((2, 2, 3)), np.empty((2, 2, 3))
     pts = np.empty((2, 2, npt))
+    static_load, gravitational, nominal_position = flags[0] != 0, flags[1] == 0, flags[2] != 0
     for k in range(refs.shape[0]):
         _body(q, qd, k, refs, p, v, R, G, w, a)
         gauge, roll, psi_rel = _wheelset_in_track(rows, s0, ds, s_origin, s_last, k, p, R, O, Rt, d, rel)
@@ -104,13 +113,22 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
                 b[0], b[1], b[2] = 0.0, yc * cw + zc * sw, -yc * sw + zc * cw
                 for i in range(3):
                     rho[side, j, i] = R[i, 0] * b[0] + R[i, 1] * b[1] + R[i, 2] * b[2]
+                # the circumferential velocity of the spin at the moving point (its rolling radius)
+                _cross(axle, rho[side, j], t)
+                _to_track(Rt, t, v1[side, j])
+                if nominal_position:  # lever and rigid-body velocity at the nominal point
+                    for i in range(3):
+                        rho[side, j, i] = R[i, 1] * nominal[side, 0] + R[i, 2] * nominal[side, 1]
                 _cross(w, rho[side, j], t)
                 for i in range(3):
                     t[i] += v[i]
                 _to_track(Rt, t, v0[side, j])
-                _cross(axle, rho[side, j], t)
-                _to_track(Rt, t, v1[side, j])
-        Omega = _free_rolling(Np, pts, v0, v1, V, r_nom[k])
+            Nc[side, 0], Nc[side, 1] = Np[side, 0], Np[side, 1]
+            if static_load:  # the creep law sees the static load, shared between the points as N is
+                vertical = Np[side, 0] * pts[side, 0, 3] + Np[side, 1] * pts[side, 1, 3]
+                scale = Q0[k, side] / vertical if vertical > 0.0 else 0.0
+                Nc[side, 0], Nc[side, 1] = Np[side, 0] * scale, Np[side, 1] * scale
+        Omega = _free_rolling(Nc, pts, v0, v1, V, r_nom[k])
         for i in range(3):
             wt[i] = w[i] + Omega * axle[i]
         _to_track(Rt, wt, wtt)
@@ -126,15 +144,15 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
                 xi = vt[0] / V
                 eta = (vt[1] * cd + vt[2] * sigma * sd) / V
                 spin = (-wtt[1] * sigma * sd + wtt[2] * cd) / V
-                Fx, Fe = 0.0, 0.0
-                if N > 0.0:
-                    ratio_n = N / pt[7]
+                Fx, Fe, Nl = 0.0, 0.0, Nc[side, j]
+                if Nl > 0.0:
+                    ratio_n = Nl / pt[7]
                     k23 = ratio_n ** (2.0 / 3.0)
-                    Fx, Fe = _law(law, xi, eta, spin, pt[8] * k23, pt[9] * k23, pt[10] * ratio_n, mu * N, pt[11],
+                    Fx, Fe = _law(law, xi, eta, spin, pt[8] * k23, pt[9] * k23, pt[10] * ratio_n, mu * Nl, pt[11],
                                   fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims)
                 # track-frame force: creep along x and the lateral tangent (0, cos, sigma sin), normal (0, -sigma sin, cos)
                 Ft[0] = Fx
-                Ft[1] = Fe * cd - N * sigma * sd
+                Ft[1] = Fe * cd - N * sigma * sd if gravitational or j == 1 else Fe * cd
                 Ft[2] = Fe * sigma * sd + N * cd
                 for i in range(3):
                     F[i] = Rt[i, 0] * Ft[0] + Rt[i, 1] * Ft[1] + Rt[i, 2] * Ft[2]
@@ -163,7 +181,7 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
 def _free_rolling(Np, pts, v0, v1, V, r_nom):
     """Spin Omega [rad/s] of a freely rolling wheelset: the longitudinal creep forces of linear creep,
     F_x = -f11 xi with xi = (v0_x + Omega v1_x) / V at every point, have no moment about the axle
-    (sum f11 xi v1_x = 0; f11 scaled with N^(2/3)). The spin's time constant I_y V / (sum f11 r^2) is
+    (sum f11 xi v1_x = 0; f11 scaled with N^(2/3), Np the loads the creep law sees). The spin's time constant I_y V / (sum f11 r^2) is
     about 1 ms, so the spin follows the rolling radii quasi-statically. V / r_nom without contact."""
     num, den = 0.0, 0.0
     for side in range(2):
@@ -180,7 +198,7 @@ def _free_rolling(Np, pts, v0, v1, V, r_nom):
 
 @njit(cache=True)
 def profile_jacobian(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
-                     fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, f_q, f_qd, J, wheel, epsilon):
+                     fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, flags, Q0, nominal, f_q, f_qd, J, wheel, epsilon):
     """J (6 k x 6 k) = -(f_q dQgen/dq + f_qd dQgen/dqd): the Jacobian of the left-hand side (minus the
     generalised forces of `profile_contact`, same arguments) as Exudyn's jacobianUserFunction wants it,
     by forward differences with the step epsilon max(|x|, 0.01) of each coordinate (Exudyn's own
@@ -188,7 +206,7 @@ def profile_jacobian(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h
     n = q.size
     base, pert = np.empty(n), np.empty(n)
     profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
-                    fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, base, wheel)
+                    fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, flags, Q0, nominal, base, wheel)
     x, xd = q.copy(), qd.copy()
     J[:, :] = 0.0
     for level in range(2):
@@ -201,7 +219,7 @@ def profile_jacobian(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h
             h = epsilon * max(abs(keep), 0.01)
             v[c] = keep + h
             profile_contact(x, xd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0, r_nom, preload, I_y, V, mu, law,
-                            fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, pert, wheel)
+                            fs_P, fs_Q, fs_radii, fs_lr0, fs_dlr, fs_dims, gyro, flags, Q0, nominal, pert, wheel)
             v[c] = keep
             for r in range(n):
                 J[r, c] -= factor * (pert[r] - base[r]) / h
