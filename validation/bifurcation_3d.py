@@ -3,20 +3,25 @@
 
 Default vehicle (type2) on S1002 / 60E1 1:40, Shen-Hedrick-Elkins creep (mu 0.35), perfect straight
 track, configuration 1 (yaw damper k 5 kN/mm, c 1000 kN*s/m, b 0) and 3 (b 10 t). The 3-D model
-(vehicle_mbs.multibody: full physics, per-wheel Hertz contact from the contact table, spin, normal
-loads following the wheelsets' bounce and roll, forces at the contact points, gyroscopic moment) and
-the lateral model (vehicle_mbs.mbs: wheelsets with lateral displacement and yaw, static wheel loads,
-flange spring) run the same speed ramp-down: RAMP_START km/h held HOLD s after a KICK mm kick of the
+(vehicle_mbs.multibody: full physics, per-wheel Hertz contact at the quasi-elastic tread and flange
+points of the contact table, spin, normal loads following the wheelsets' bounce and roll, forces at
+the moving contact points, gyroscopic moment) and the lateral model (vehicle_mbs.mbs: wheelsets with
+lateral displacement and yaw on the rigid table's contact points, static wheel loads, flange spring)
+run the same speed ramp-down: RAMP_START km/h held HOLD s after a KICK mm kick of the
 leading wheelset, then RATE km/h per s down to RAMP_END km/h, step 2 ms. v_nl is the speed of the
 first cycle after the hold with an amplitude below THRESHOLD mm (vehicle_mbs.analysis.bifurcation;
 the ramp lags the fold: by 17 km/h at 6 km/h per s for the lateral model, validation/bifurcation.md). The 3-D fold is then
 bracketed by constant-speed runs of DURATION s started on the limit cycle (the ramp's state
 ABOVE km/h above its v_nl), at v_nl + OFFSETS, then bisection to TOLERANCE km/h.
 
-Terms: the 3-D ramp with its spin creep forces off (Kalker f23 = 0, Physics(spin=False)) and with the
-gyroscopic moment off (Physics(gyroscopic=False)); the lateral ramp with its spin creep off and with
-the normal forces' lateral components (gravitational stiffness) off. Each row changes one switch of
-one model from its full physics.
+Terms (builder.Physics; multibody.profile_contact, "Switches"): the 3-D ramp with the creep law
+seeing each wheel's static load (Physics(normal_load='static'), the lateral model's N = Q / cos delta),
+without the tread normal forces' lateral components (gravitational_stiffness=False), with the forces
+and creepage velocities at the centred tread point (contact_position='nominal'), with its spin creep
+forces off (Kalker f23 = 0, spin=False) and with the gyroscopic moment off (gyroscopic=False); the
+lateral ramp with its spin creep off and with the normal forces' lateral components off. Each row
+changes one switch of one model from its full physics, but one: the 3-D ramp with the three terms the
+lateral model simplifies (static load, nominal position, no gyroscopic moment) switched together.
 
 Runs are kept in outputs/bifurcation_3d_runs.json with the commit of the model files they ran on (a
 rerun with the same settings skips the runs already done) and the report is rewritten after every run.
@@ -27,6 +32,7 @@ from __future__ import annotations
 
 import datetime
 import json
+import os
 import sys
 import time
 from functools import partial
@@ -36,21 +42,28 @@ import numpy as np
 
 from vehicle_mbs.analysis import bifurcation as ab
 from vehicle_mbs.mbs import bifurcation as lateral
+from vehicle_mbs.contact.conicity import equivalent_conicity
+from vehicle_mbs.contact.geometry import table_from_scenario
+from vehicle_mbs.mbs.bifurcation import linear_critical_speed
 from vehicle_mbs.mbs.nonlinear_contact import profile_table
 from vehicle_mbs.motion import Constant
 from vehicle_mbs.multibody import bifurcation as three_d
+from vehicle_mbs.multibody import profile_kernel as pk
 from vehicle_mbs.multibody.builder import FULL, Physics
+from vehicle_mbs.multibody.crosscheck import critical_speed_3d
+from vehicle_mbs.multibody.profile_contact import kernel_table
 from vehicle_mbs.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import OUTPUTS, head_commit, model_commit, run, write_report  # noqa: E402
+from contact_3d import _quasi_elastic_slopes  # noqa: E402
 
 CONFIGS = {1: {"k_series": 5e6, "c": 1e6, "b": 0.0}, 3: {"k_series": 5e6, "c": 1e6, "b": 1e4}}
 #: the lateral model's fold brackets and 6 km/h/s ramp v_nl [km/h] (validation/bifurcation.md, commit 7232f9d)
 LATERAL_FOLD = {1: (287.2, 287.6), 3: (302.3, 302.7)}
 LATERAL_RAMP6 = {1: 270.1, 3: 284.0}
-#: linear critical speed [km/h] of the 3-D model on the profiles, default vehicle = configuration 3 (validation/contact_3d.md)
-LINEAR_3D = {3: 468.4}
+#: amplitudes [mm] at which the equivalent conicities of the two contact geometries are compared
+AMPLITUDES = (0.2, 0.4, 0.6, 1.0, 2.0, 3.0)
 RAMP_START, RAMP_END, RATE, HOLD, KICK = 340.0, 230.0, 6.0, 4.0, 3.0  # km/h, km/h, km/h per s, s, mm
 THRESHOLD = 0.1  # mm
 ABOVE, OFFSETS, DURATION, TOLERANCE = 30.0, (6.0, 12.0, 18.0, 24.0), 10.0, 1.5  # km/h, km/h, s, km/h
@@ -74,13 +87,19 @@ RAMPS = {
     "3d, spin creep off": (1, "multibody", {"spin": False}, RAMP_START),
     "3d, spin creep off, from 500 km/h": (1, "multibody", {"spin": False}, 500.0),
     "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, RAMP_START),
+    "3d, static normal load": (1, "multibody", {"normal_load": "static"}, RAMP_START),
+    "3d, gravitational stiffness off": (1, "multibody", {"gravitational_stiffness": False}, RAMP_START),
+    "3d, nominal contact position": (1, "multibody", {"contact_position": "nominal"}, RAMP_START),
+    "3d, the lateral model's simplifications": (1, "multibody", {"normal_load": "static", "contact_position": "nominal", "gyroscopic": False},
+                                                RAMP_START),
     "3d config 3": (3, "multibody", {}, RAMP_START),
     "lateral config 3": (3, "lateral", {}, RAMP_START),
 }
 #: the full-physics ramp each row is compared with
 BASE = {"multibody": {1: "3d", 3: "3d config 3"}, "lateral": {1: "lateral", 3: "lateral config 3"}}
-ORDER = ["3d", "lateral", "lateral, spin creep off", "lateral, gravitational stiffness off", "3d bracket", "3d loads",
-         "3d, spin creep off", "lateral, spin creep off, from 500 km/h", "3d, gyroscopic moment off", "3d config 3", "lateral config 3",
+ORDER = ["linear", "3d", "lateral", "lateral, spin creep off", "lateral, gravitational stiffness off", "3d, static normal load",
+         "3d, gravitational stiffness off", "3d, nominal contact position", "3d, the lateral model's simplifications", "3d, spin creep off",
+         "3d, gyroscopic moment off", "3d bracket", "3d loads", "lateral, spin creep off, from 500 km/h", "3d config 3", "lateral config 3",
          "3d, spin creep off, from 500 km/h"]
 
 
@@ -99,18 +118,18 @@ def runs_of(model: str, switches: dict):
 def ramp(name: str) -> dict:
     n, model, switches, start = RAMPS[name]
     sc = scenario(n, model)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         r = ab.bifurcation(sc, v_start=start / 3.6, v_end=RAMP_END / 3.6, rate=RATE / 3.6, hold=HOLD, kick=KICK * 1e-3,
                            threshold=THRESHOLD * 1e-3, runs=runs_of(model, switches))
     except RuntimeError as e:  # a 3-D run that did not complete (e.g. a wheelset beyond the flange clearance)
-        return {"failed": str(e), "wall_s": time.perf_counter() - t0}
-    wall = time.perf_counter() - t0
+        return {"failed": str(e), "wall_s": time.perf_counter() - t0, "cpu_s": time.process_time() - c0}
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     after = r.cycle_t > HOLD
     return {"v_nl_kmh": None if r.v_nl is None or not np.isfinite(r.v_nl) else r.v_nl * 3.6, "formed": bool(r.v_nl is None or np.isfinite(r.v_nl)),
             "amplitude_at_fold_mm": None if r.amplitude_at_fold is None else r.amplitude_at_fold * 1e3,
             "max_amplitude_hold_mm": float(r.cycle_amplitude[~after].max() * 1e3) if np.any(~after) else None,
-            "hunting_frequency_hz": _frequency(r), "wall_s": wall, "simulated_s": float(r.ramp_t[-1]), "notes": r.settings["notes"],
+            "hunting_frequency_hz": _frequency(r), "wall_s": wall, "cpu_s": cpu, "simulated_s": float(r.ramp_t[-1]), "notes": r.settings["notes"],
             "linear_centre_kmh": None if r.v_lin_centre is None else r.v_lin_centre * 3.6,
             "cycles_after_hold": int(np.sum(after)), "first_cycle_after_hold_kmh": float(r.cycle_speed[after][0] * 3.6) if np.any(after) else None}
 
@@ -124,6 +143,29 @@ def _frequency(r) -> float | None:
     return float((k - 1) / (ct[-1] - ct[-k]))
 
 
+def linear() -> dict:
+    """The two models' contact geometries, configuration 1: the centred conicity of the rigid table's
+    contact points (the lateral model's) and of the quasi-elastic tread points (the 3-D model's),
+    their equivalent conicities (EN 15302 integration, contact.conicity) at AMPLITUDES, the lateral
+    model's eigen model (mbs.bifurcation.linear_critical_speed: the rigid table's creep coefficients
+    and l_0) at both centred conicities, and the 3-D model's linear critical speed on the profiles."""
+    sc = scenario(1, "multibody")
+    t0, c0 = time.perf_counter(), time.process_time()
+    table = table_from_scenario(sc)
+    r = kernel_table(table)[:, :, 1 + pk.POINT.index("r")]
+    amps = np.array(AMPLITUDES) * 1e-3
+    lam_rigid, lam_quasi = profile_table(sc).linear_equivalent()["conicity"], _quasi_elastic_slopes(table)["conicity"]
+
+    def kmh_of(v):
+        return None if v is None else float(v) * 3.6
+
+    return {"conicity_rigid": float(lam_rigid), "conicity_quasi_elastic": float(lam_quasi),
+            "equivalent_rigid": [float(x) for x in table.conicity(amps)],
+            "equivalent_quasi_elastic": [float(x) for x in equivalent_conicity(table.y, r[0] - r[1], amps)],
+            "eigen_rigid_kmh": kmh_of(linear_critical_speed(sc, lam_rigid)), "eigen_quasi_elastic_kmh": kmh_of(linear_critical_speed(sc, lam_quasi)),
+            "critical_3d_kmh": kmh_of(critical_speed_3d(sc, FULL)), "wall_s": time.perf_counter() - t0, "cpu_s": time.process_time() - c0}
+
+
 def bracket(v_nl_kmh: float) -> dict:
     sc = scenario(1, "multibody")
     hist = runs_of("multibody", {})
@@ -132,10 +174,11 @@ def bracket(v_nl_kmh: float) -> dict:
     state, a_top = ab.limit_cycle_state(sc, v_top / 3.6, RAMP_START / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
     wall_state = time.perf_counter() - t0
     speeds = [(v_nl_kmh + o) / 3.6 for o in OFFSETS if v_nl_kmh + o < v_top]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     fb = ab.fold_bracket(sc, state, speeds, duration=DURATION, threshold=THRESHOLD * 1e-3, window=WINDOW, drift=DRIFT, span=SPAN,
                          tolerance=TOLERANCE / 3.6, runs=hist, progress=lambda v, d: print(f"  {v * 3.6:.1f} km/h: {d}", flush=True))
     return {"v_top_kmh": v_top, "amplitude_top_mm": a_top * 1e3, "wall_state_s": wall_state, "wall_s": time.perf_counter() - t0,
+            "cpu_s": time.process_time() - c0,
             "v_dies_kmh": None if fb.v_dies is None else fb.v_dies * 3.6, "v_persists_kmh": None if fb.v_persists is None else fb.v_persists * 3.6,
             "runs": [{"speed_kmh": float(v) * 3.6, "amplitude_mm": float(a) * 1e3, "verdict": d, "run_s": float(rt)}
                      for v, a, d, rt in zip(fb.speed, fb.amplitude, fb.verdict, fb.run_time)]}
@@ -234,25 +277,44 @@ def report(done: dict, head: str) -> str:
          f"Ramp from the start speed to {RAMP_END:g} km/h at {RATE:g} km/h per s after {HOLD:g} s with a {KICK:g} mm kick; "
          f"v_nl: first cycle below {THRESHOLD:g} mm after the hold; it is resolved to one cycle's speed step, rate / frequency "
          f"(about {RATE / 6.5:.1f} km/h at 6.5 Hz), and lags the fold (next section). Shift: v_nl minus the same model's full-physics "
-         "ramp. Wall: one process on the shared 2-core machine (load about 8).", "",
+         "ramp. Wall and CPU time (time.process_time) of one process under nice on the shared 2-core machine; load: the load "
+         "average when the run started.", "",
          "| run | config | model | start [km/h] | v_nl [km/h] | shift [km/h] | A at v_nl + 5 km/h [mm] | largest A in the hold [mm] | "
-         "frequency before the fold [Hz] | simulated [s] | wall [s] |",
-         "|---|---|---|---|---|---|---|---|---|---|---|"]
+         "frequency before the fold [Hz] | simulated [s] | wall [s] | CPU [s] | load |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, (n, model, switches, start) in RAMPS.items():
         r = done.get(name)
         if r is None:
-            L.append(f"| {name} | {n} | {model} | {start:g} | not run | | | | | | |")
+            L.append(f"| {name} | {n} | {model} | {start:g} | not run | | | | | | | | |")
             continue
         if "failed" in r:
-            L.append(f"| {name} | {n} | {model} | {start:g} | did not complete: {r['failed']} | | | | | | {r['wall_s']:.0f} |")
+            L.append(f"| {name} | {n} | {model} | {start:g} | did not complete: {r['failed']} | | | | | | {r['wall_s']:.0f} | "
+                     f"{r['cpu_s']:.0f} | {r['load']:.1f} |")
             continue
         d = shift(done, name)
         L.append(f"| {name} | {n} | {model} | {start:g} | {v_text(r, start)} | {d or '-'} | "
                  f"{kmh(r['amplitude_at_fold_mm'], 3)} | {kmh(r['max_amplitude_hold_mm'], 2)} | {kmh(r['hunting_frequency_hz'], 2)} | "
-                 f"{r['simulated_s']:.1f} | {r['wall_s']:.0f} |")
+                 f"{r['simulated_s']:.1f} | {r['wall_s']:.0f} | {r['cpu_s']:.0f} | {r['load']:.1f} |")
     L += ["", f"Lateral model in validation/bifurcation.md (start 1.15 x the linear critical speed, 506 km/h, 6 s hold): v_nl at "
           f"6 km/h per s {LATERAL_RAMP6[1]} (config 1) and {LATERAL_RAMP6[3]} km/h (config 3); fold brackets "
           f"{LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} and {LATERAL_FOLD[3][0]} - {LATERAL_FOLD[3][1]} km/h.", ""]
+    lin = done.get("linear")
+    L += ["## The two contact geometries, configuration 1", ""]
+    if lin is None:
+        L += ["Not run.", ""]
+    else:
+        L += ["The lateral model takes the rigid contact table's points (mbs.nonlinear_contact), the 3-D model the quasi-elastic tread "
+              "points (contact.quasi_elastic: continuous where the rigid point jumps at 0.25 mm). Equivalent conicity by EN 15302 "
+              "integration of each geometry's r_L - r_R; the eigen model: the lateral model's linearisation "
+              "(mbs.bifurcation.linear_critical_speed, the rigid table's creep coefficients and l_0) at the centred conicity of each; "
+              f"the 3-D model's linear critical speed on the profiles (multibody.crosscheck.critical_speed_3d). Wall {lin['wall_s']:.0f} s, "
+              f"CPU {lin['cpu_s']:.0f} s.", "",
+              "| geometry | centred conicity | " + " | ".join(f"equivalent at {a:g} mm" for a in AMPLITUDES)
+              + " | eigen model at the centred conicity [km/h] |", "|---|---|" + "---|" * len(AMPLITUDES) + "---|"]
+        for label, key in (("rigid table (lateral model)", "rigid"), ("quasi-elastic (3-D model)", "quasi_elastic")):
+            L.append(f"| {label} | {lin['conicity_' + key]:.4f} | " + " | ".join(f"{x:.4f}" for x in lin["equivalent_" + key])
+                     + f" | {kmh(lin['eigen_' + key + '_kmh'])} |")
+        L += ["", f"3-D model, linear critical speed on the profiles: {kmh(lin['critical_3d_kmh'])} km/h.", ""]
     b = done.get("3d bracket")
     L += ["## Fold of the 3-D model, configuration 1: constant-speed runs on the limit cycle", ""]
     if b is None:
@@ -262,7 +324,7 @@ def report(done: dict, head: str) -> str:
               f"{b['wall_state_s']:.0f} s). Runs of {DURATION:g} s ({2 * DURATION:g} s if undecided) at v_nl + OFFSETS, then bisection "
               f"to {TOLERANCE:g} km/h; dies: A over the last {SPAN:g} s < {THRESHOLD:g} mm; persists: A at least {1 - DRIFT:g} x A "
               f"{WINDOW:g} s earlier (the lateral model's bracket used 30 s runs and a 5 s window: these runs are shorter for the 3-D "
-              f"model's cost). Wall {b['wall_s']:.0f} s.".replace("OFFSETS", "(" + ", ".join(f"{o:g}" for o in OFFSETS) + ") km/h"), "",
+              f"model's cost). Wall {b['wall_s']:.0f} s, CPU {b.get('cpu_s', float('nan')):.0f} s.".replace("OFFSETS", "(" + ", ".join(f"{o:g}" for o in OFFSETS) + ") km/h"), "",
               f"**Bracket: dies at {kmh(b['v_dies_kmh'], 2)} km/h, persists at {kmh(b['v_persists_kmh'], 2)} km/h** "
               f"(lateral model: {LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} km/h).", "",
               "| V [km/h] | run [s] | A, last 1 s [mm] | verdict |", "|---|---|---|---|"]
@@ -281,96 +343,103 @@ def report(done: dict, head: str) -> str:
     return "\n".join(L) + "\n"
 
 
+def v_nl(done: dict, name: str) -> float | None:
+    """v_nl [km/h] of a ramp that ended with a resolved fold (not a bound), else None."""
+    r = done.get(name)
+    if r is None or "failed" in r or not r["formed"] or r["v_nl_kmh"] is None or r["v_nl_kmh"] > RAMPS[name][3] - 2 * RATE:
+        return None
+    return r["v_nl_kmh"]
+
+
+def _term(done: dict, name: str) -> str:
+    """'v_nl X km/h (shift S km/h)' of a switch row, or why it has none."""
+    r = done.get(name)
+    if r is None:
+        return "not run"
+    d = shift(done, name)
+    return f"v_nl {v_text(r, RAMPS[name][3])} km/h" + ("" if d is None else f" (shift {d} km/h)")
+
+
+#: the switchable terms: (term, the lateral model's row or its own form of the term, the 3-D row)
+TERMS = (("normal-load variation", "static loads (N = Q / cos delta)", "3d, static normal load"),
+         ("contact position", "no roll or bounce for the forces' other moments to act on, and the moving points' lateral positions in "
+          "its yaw moment and yaw-rate creepage", "3d, nominal contact position"),
+         ("gyroscopic moment", "none", "3d, gyroscopic moment off"),
+         ("spin creepage", "lateral, spin creep off", "3d, spin creep off"),
+         ("gravitational stiffness", "lateral, gravitational stiffness off", "3d, gravitational stiffness off"))
+
+
 def explanation(done: dict) -> list[str]:
     """The comparison in sentences, from the runs (missing runs are said)."""
     out = []
-    d3, dl = done.get("3d"), done.get("lateral")
-    b = done.get("3d bracket")
-    if d3 and dl and d3["v_nl_kmh"] and dl["v_nl_kmh"]:
+    d3, dl, b, lin = done.get("3d"), done.get("lateral"), done.get("3d bracket"), done.get("linear")
+    v3, vl = v_nl(done, "3d"), v_nl(done, "lateral")
+    if v3 and vl:
         res = max(resolution(d3) or 0.0, resolution(dl) or 0.0)
-        out.append(f"- Same ramp, configuration 1: the 3-D model loses the cycle at {d3['v_nl_kmh']:.1f} km/h, the lateral model at "
-                   f"{dl['v_nl_kmh']:.1f} km/h ({d3['v_nl_kmh'] - dl['v_nl_kmh']:+.1f} km/h; one cycle = {res:.1f} km/h). Hunting "
-                   f"frequency before the fold {kmh(d3['hunting_frequency_hz'], 2)} against {kmh(dl['hunting_frequency_hz'], 2)} Hz, "
-                   f"amplitude 5 km/h above v_nl {kmh(d3['amplitude_at_fold_mm'], 3)} against {kmh(dl['amplitude_at_fold_mm'], 3)} mm: "
-                   f"the same small tread cycle, far from flange contact at {FLANGE_SHIFT * 1e3:.1f} mm, so the flange model (Hertz on the "
-                   "table's flange point in 3-D, the 500 kN/mm spring in the lateral model) plays no part at the fold.")
+        out.append(f"- Same ramp, configuration 1: the 3-D model loses the cycle at {v3:.1f} km/h, the lateral model at {vl:.1f} km/h "
+                   f"({v3 - vl:+.1f} km/h; one cycle = {res:.1f} km/h). Hunting frequency before the fold "
+                   f"{kmh(d3['hunting_frequency_hz'], 2)} against {kmh(dl['hunting_frequency_hz'], 2)} Hz, amplitude 5 km/h above v_nl "
+                   f"{kmh(d3['amplitude_at_fold_mm'], 3)} against {kmh(dl['amplitude_at_fold_mm'], 3)} mm: a small tread cycle, far from "
+                   f"flange contact at {FLANGE_SHIFT * 1e3:.1f} mm, so the flange model (Hertz on the quasi-elastic flange point in 3-D, "
+                   "the 500 kN/mm spring in the lateral model) plays no part at the fold.")
     if b and b["v_dies_kmh"] and b["v_persists_kmh"]:
         mid3, midl = 0.5 * (b["v_dies_kmh"] + b["v_persists_kmh"]), 0.5 * sum(LATERAL_FOLD[1])
         out.append(f"- Fold without ramp lag: 3-D {b['v_dies_kmh']:.2f} - {b['v_persists_kmh']:.2f} km/h against the lateral model's "
                    f"{LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} km/h: {mid3 - midl:+.1f} km/h at the middles (3-D bracket width "
-                   f"{b['v_persists_kmh'] - b['v_dies_kmh']:.1f} km/h, {DURATION:g} s runs).")
-    c3, l3 = done.get("3d config 3"), done.get("lateral config 3")
-    if c3 and l3 and c3["v_nl_kmh"] and l3["v_nl_kmh"]:
-        out.append(f"- Configuration 3, same ramp: 3-D {c3['v_nl_kmh']:.1f}, lateral {l3['v_nl_kmh']:.1f} km/h "
-                   f"({c3['v_nl_kmh'] - l3['v_nl_kmh']:+.1f} km/h). Linearly the 3-D model is the more stable one: its linear critical "
-                   f"speed on the profiles is {LINEAR_3D[3]} km/h (validation/contact_3d.md) against the lateral model's eigen model "
-                   f"at the centre conicity {l3['linear_centre_kmh']:.1f} km/h; so its lower fold comes from the amplitude-dependent part "
-                   "of the contact at the cycle's sub-millimetre amplitudes, not from the centred linearisation.")
-    terms = [("spin creepage", "lateral, spin creep off", "3d, spin creep off"),
-             ("gravitational stiffness", "lateral, gravitational stiffness off", None),
-             ("gyroscopic moment", None, "3d, gyroscopic moment off")]
-    for term, lat, three in terms:
-        parts = []
-        for model, name in (("lateral", lat), ("3-D", three)):
-            if name is None:
-                parts.append(f"the {model} model has no switch for it" if model == "3-D" else "the lateral model has no such term")
-                continue
-            r = done.get(name)
-            if r is None:
-                parts.append(f"{model}: not run")
-                continue
-            start = RAMPS[name][3]
-            d = shift(done, name)
-            parts.append(f"{model} with it off: v_nl {v_text(r, start)} km/h" + ("" if d is None else f" (shift {d} km/h)"))
-        out.append(f"- {term.capitalize()}: " + "; ".join(parts) + ".")
+                   f"{b['v_persists_kmh'] - b['v_dies_kmh']:.1f} km/h, {DURATION:g} s runs)"
+                   + (f"; the ramp lags the 3-D fold by {mid3 - v3:.1f} km/h (the lateral model's: "
+                      f"{midl - LATERAL_RAMP6[1]:.1f} km/h at its own settings)." if v3 else "."))
+    if lin:
+        eq_r, eq_q = lin["equivalent_rigid"], lin["equivalent_quasi_elastic"]
+        at = {a: (x, y) for a, x, y in zip(AMPLITUDES, eq_r, eq_q)}
+        a_fold = d3["amplitude_at_fold_mm"] if d3 else None
+        near = min(AMPLITUDES, key=lambda a: abs(a - a_fold)) if a_fold else 0.4
+        e_r, e_q = lin["eigen_rigid_kmh"], lin["eigen_quasi_elastic_kmh"]
+        eig = ("" if e_r is None or e_q is None else
+               f" The lateral model's eigen model at the two centred conicities: {e_r:.1f} (rigid) and {e_q:.1f} km/h (quasi-elastic), "
+               f"{e_q - e_r:+.1f} km/h from the geometry alone at the centre.")
+        out.append(f"- Contact geometry (not a switch: the lateral model keeps the rigid table's contact points, the 3-D model has the "
+                   f"quasi-elastic ones): centred conicity {lin['conicity_quasi_elastic']:.4f} (3-D) against {lin['conicity_rigid']:.4f} "
+                   f"(lateral), equivalent conicity at {near:g} mm (near the cycle's amplitude at the fold) {at[near][1]:.4f} against "
+                   f"{at[near][0]:.4f}, at 3 mm {eq_q[-1]:.4f} against {eq_r[-1]:.4f} (table above)." + eig
+                   + f" The 3-D model's linear critical speed on the profiles is {kmh(lin['critical_3d_kmh'])} km/h"
+                   + (f", the lateral model's eigen model at its centred conicity {kmh(dl['linear_centre_kmh'])} km/h." if dl else "."))
+    for term, lateral_form, three in TERMS:
+        lat = f"lateral with it off: {_term(done, lateral_form)}" if lateral_form in RAMPS else f"the lateral model has {lateral_form}"
+        out.append(f"- {term.capitalize()}: 3-D with it switched (builder.Physics): {_term(done, three)}; {lat}.")
     for model, name in (("lateral", "lateral, spin creep off, from 500 km/h"), ("3-D", "3d, spin creep off, from 500 km/h")):
         if done.get(name):
-            d = shift(done, name)
-            out.append(f"  The {model} model without spin, from 500 km/h: v_nl {v_text(done[name], 500.0)} km/h"
-                       + ("" if d is None else f" (shift {d} km/h)") + ".")
-    s_l, s_3 = done.get("lateral, spin creep off, from 500 km/h"), done.get("3d, spin creep off, from 500 km/h")
-    if s_l and s_3 and d3 and dl and all(r.get("v_nl_kmh") for r in (s_l, s_3, d3, dl)):
-        with_spin, without = d3["v_nl_kmh"] - dl["v_nl_kmh"], s_3["v_nl_kmh"] - s_l["v_nl_kmh"]
-        out.append(f"  Without spin the 3-D model lies {without:+.1f} km/h from the lateral one (with spin {with_spin:+.1f} km/h, same "
-                   f"rate): the spin creep, whose 3-D form includes the roll and yaw rates, accounts for {with_spin - without:+.1f} km/h "
-                   f"of the ramp difference, the rest ({without:+.1f} km/h) lies in terms that cannot be switched (below). The cycles "
-                   f"without spin differ from those with it ({kmh(s_3['hunting_frequency_hz'], 1)} Hz against "
-                   f"{kmh(d3['hunting_frequency_hz'], 1)} Hz), so this split is indicative.")
+            out.append(f"  The {model} model without spin, from 500 km/h: {_term(done, name)}.")
+    s_l, s_3 = v_nl(done, "lateral, spin creep off, from 500 km/h"), v_nl(done, "3d, spin creep off, from 500 km/h")
+    if s_l and s_3 and v3 and vl:
+        out.append(f"  Without spin the 3-D model lies {s_3 - s_l:+.1f} km/h from the lateral one (with spin {v3 - vl:+.1f} km/h, same "
+                   f"rate); the cycles without spin differ from those with it ({kmh(done['3d, spin creep off, from 500 km/h']['hunting_frequency_hz'], 1)} "
+                   f"Hz against {kmh(d3['hunting_frequency_hz'], 1)} Hz), so this comparison is indicative.")
     ld = done.get("3d loads")
-    load_text = "(not run)"
     if ld:
         w = max(ld["wheelsets"], key=lambda w: w["dQ_over_Q"])
-        load_text = (f"at {ld['speed_kmh']:.1f} km/h wheelset {w['wheelset']} has dQ/Q = {w['dQ_over_Q']:.2f} on a "
-                     f"{w['y_amplitude_mm']:.2f} mm cycle (Q {w['Q_mean_kN']:.0f} kN +- {w['dQ_over_Q'] * w['Q_mean_kN']:.0f} kN), "
-                     f"2/3 of it = {2 / 3 * w['dQ_over_Q']:.2f} in creep stiffness")
-    roll_text = ""
-    if ld:
-        p = scenario(1, "multibody").vehicle.params
-        w = max(ld["wheelsets"], key=lambda w: w["dQ_over_Q"])
-        transfer = w["Y_amplitude_kN"] * p.r_0 / (2 * p.l_0)
-        roll_text = (f"That roll moment moves little load: Y r_0 / (2 l_0) = {transfer:.1f} kN on wheelset {w['wheelset']} against its "
-                     f"{w['dQ_over_Q'] * w['Q_mean_kN']:.0f} kN of dQ, so it comes from the wheelset's bounce and roll on the contact "
-                     "stiffness as the rigid rise and roll change with y (the rise step above), not from a load transfer.")
-    out += ["- Spin and gravitational stiffness act against each other on the tread: the normal forces' lateral components "
-            "(gravitational stiffness) centre the wheelset, the spin creep force of the contact angle (f23 phi with phi = -+ sin(delta) "
-            "/ r) pushes it outward; in the lateral model switching off the spin raises v_nl above the start speed and switching off "
-            "the gravitational stiffness keeps the cycle down to the ramp's end (bounds in the table), both more than the 3-D model "
-            "differs from the lateral one. In the 3-D model the gravitational stiffness is not a separate term: it is the lateral component of each wheel's Hertz force "
-            "along the rail normal (profile_kernel.py), which has no switch; likewise its spin includes the yaw and roll rates "
-            "(omega . n / V) where the lateral model takes psi' cos(delta) / V -+ sin(delta) / r_c.",
-            "- Normal-load variation: not switchable on the 3-D profile contact. Holding the wheelsets' bounce and roll is rigid "
-            "normal contact, which the profile contact does not have (builder.build refuses it: its normal force is elastic Hertz "
-            "only), and fixing Q per wheel would need a change in the kernel. Measured instead on the cycle near the fold: "
-            + load_text + "; the creep coefficients scale with N^(2/3) (f11, f22) and N (f23), so a dQ/Q of x changes a wheel's "
-            "creep stiffness by about 2x/3, in antiphase left and right; the lateral model keeps Q static. The cycle near the fold "
-            "crosses the jump of the tread contact point at y = 0.25 mm (S1002/60E1: the tread's secondary minima for |y| < 0.4 mm "
-            "are left to the primary point; docs/vehicle-description.md, 'Profile contact'), where the rigid rise steps and the "
-            "elastic contact's load with it; the lateral model sees the same geometry step with static loads.",
-            "- Contact position: not switchable either. Both models take the contact points' lateral positions from the same table "
-            "(the lateral model's yaw moment uses yc_L, yc_R); the 3-D model applies every force at its point, so the lateral forces "
-            "also roll the wheelset and the vertical creep components act. " + roll_text,
-            "- Not a single term: the 3-D vehicle has the bodies' vertical, roll and pitch motions and the suspension in 3-D; the "
-            "difference left after the switchable terms is theirs together with the load variation and the contact positions."]
+        out.append(f"  Load variation on the cycle near the fold ({ld['speed_kmh']:.1f} km/h, section above): wheelset {w['wheelset']} has "
+                   f"dQ/Q = {w['dQ_over_Q']:.2f} on a {w['y_amplitude_mm']:.2f} mm cycle (Q {w['Q_mean_kN']:.0f} kN +- "
+                   f"{w['dQ_over_Q'] * w['Q_mean_kN']:.0f} kN); f11, f22 scale with N^(2/3) and f23 with N, so the dynamic loads change "
+                   f"that wheel's creep stiffness by about {2 / 3 * w['dQ_over_Q']:.2f}, in antiphase left and right.")
+    names = [three for _, _, three in TERMS[:3]]
+    shifts = [v_nl(done, n) for n in names]
+    vc = v_nl(done, "3d, the lateral model's simplifications")
+    if v3 and vl and vc and all(x is not None for x in shifts):
+        single = [x - v3 for x in shifts]
+        out.append(f"- Attribution, configuration 1 ramps: 3-D minus lateral {v3 - vl:+.1f} km/h. Switching the 3-D model towards the "
+                   f"lateral model's form of the three terms it simplifies moves its v_nl by {single[0]:+.1f} (static normal load), "
+                   f"{single[1]:+.1f} (nominal contact position) and {single[2]:+.1f} km/h (no gyroscopic moment), together "
+                   f"{sum(single):+.1f} km/h one at a time and {vc - v3:+.1f} km/h all three at once (interaction "
+                   f"{vc - v3 - sum(single):+.1f} km/h). With them the 3-D model lies {vc - vl:+.1f} km/h from the lateral one: that rest "
+                   "is the contact geometry (quasi-elastic against rigid points, above), the spin creepage's 3-D form (omega . n / V with "
+                   "the roll and yaw rates, against psi' cos(delta) / V -+ sin(delta) / r_c), the bodies' vertical, roll and pitch "
+                   "motions and the 3-D suspension, none of which has a switch in both models. Spin and gravitational stiffness are in "
+                   "both models: their shifts above say how strongly each model depends on them, not how the models differ.")
+    c3, l3 = v_nl(done, "3d config 3"), v_nl(done, "lateral config 3")
+    if c3 and l3:
+        out.append(f"- Configuration 3, same ramp: 3-D {c3:.1f}, lateral {l3:.1f} km/h ({c3 - l3:+.1f} km/h; configuration 1: "
+                   + (f"{v3 - vl:+.1f} km/h)." if v3 and vl else "-)."))
     return out
 
 
@@ -392,13 +461,17 @@ def main() -> int:
         if name == "3d bracket" and done["3d"]["v_nl_kmh"] is None or name == "3d loads" and (b is None or b["v_persists_kmh"] is None):
             continue
         print(name, flush=True)
-        if name == "3d bracket":
+        load = os.getloadavg()[0]
+        if name == "linear":
+            done[name] = linear()
+        elif name == "3d bracket":
             done[name] = bracket(done["3d"]["v_nl_kmh"])
         elif name == "3d loads":
             done[name] = loads(done["3d"]["v_nl_kmh"], b["v_persists_kmh"])
         else:
             done[name] = ramp(name)
         done[name]["commit"] = commit
+        done[name]["load"] = load
         print(" ", {k: v for k, v in done[name].items() if k != "runs"}, flush=True)
         save()
     save()
