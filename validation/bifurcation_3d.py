@@ -7,8 +7,11 @@ track, configuration 1 (yaw damper k 5 kN/mm, c 1000 kN*s/m, b 0) and 3 (b 10 t)
 points of the contact table, spin, normal loads following the wheelsets' bounce and roll, forces at
 the moving contact points, gyroscopic moment) and the lateral model (vehicle_mbs.mbs: wheelsets with
 lateral displacement and yaw on the rigid table's contact points, static wheel loads, flange spring)
-run the same speed ramp-down: RAMP_START km/h held HOLD s after a KICK mm kick of the
-leading wheelset, then RATE km/h per s down to RAMP_END km/h, step 2 ms. v_nl is the speed of the
+run the same speed ramp-down: START_3D km/h (the 3-D model: above its linear critical speed,
+table below, so that the kick grows into a cycle) or RAMP_START km/h (the lateral model, as in the
+earlier comparison; once from START_3D km/h too), held HOLD s after a KICK mm kick of the leading
+wheelset, then RATE km/h per s down to RAMP_END km/h, step 2 ms; the 3-D ramp without spin creep
+from START_NO_SPIN km/h (above its linear critical speed). v_nl is the speed of the
 first cycle after the hold with an amplitude below THRESHOLD mm (vehicle_mbs.analysis.bifurcation;
 the ramp lags the fold: by 17 km/h at 6 km/h per s for the lateral model, validation/bifurcation.md). The 3-D fold is then
 bracketed by constant-speed runs of DURATION s started on the limit cycle (the ramp's state
@@ -65,6 +68,7 @@ LATERAL_RAMP6 = {1: 270.1, 3: 284.0}
 #: amplitudes [mm] at which the equivalent conicities of the two contact geometries are compared
 AMPLITUDES = (0.2, 0.4, 0.6, 1.0, 2.0, 3.0)
 RAMP_START, RAMP_END, RATE, HOLD, KICK = 340.0, 230.0, 6.0, 4.0, 3.0  # km/h, km/h, km/h per s, s, mm
+START_3D, START_NO_SPIN = 460.0, 540.0  # km/h
 THRESHOLD = 0.1  # mm
 ABOVE, OFFSETS, DURATION, TOLERANCE = 30.0, (6.0, 12.0, 18.0, 24.0), 10.0, 1.5  # km/h, km/h, s, km/h
 LOAD_RUN = 4.0  # s: the run on the limit cycle whose wheel loads are reported
@@ -79,28 +83,28 @@ FLANGE_SHIFT = profile_table(load_scenario("type2", {"wheel_rail": {"contact": "
 #: the ramps: name -> (configuration, model, physics switches of the 3-D model or options of the
 #: lateral contact, start speed [km/h])
 RAMPS = {
-    "3d": (1, "multibody", {}, RAMP_START),
+    "3d": (1, "multibody", {}, START_3D),
     "lateral": (1, "lateral", {}, RAMP_START),
+    "lateral, from 460 km/h": (1, "lateral", {}, START_3D),
     "lateral, spin creep off": (1, "lateral", {"spin": False}, RAMP_START),
     "lateral, spin creep off, from 500 km/h": (1, "lateral", {"spin": False}, 500.0),
     "lateral, gravitational stiffness off": (1, "lateral", {"gravity": False}, RAMP_START),
-    "3d, spin creep off": (1, "multibody", {"spin": False}, RAMP_START),
-    "3d, spin creep off, from 500 km/h": (1, "multibody", {"spin": False}, 500.0),
-    "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, RAMP_START),
-    "3d, static normal load": (1, "multibody", {"normal_load": "static"}, RAMP_START),
-    "3d, gravitational stiffness off": (1, "multibody", {"gravitational_stiffness": False}, RAMP_START),
-    "3d, nominal contact position": (1, "multibody", {"contact_position": "nominal"}, RAMP_START),
+    "3d, spin creep off": (1, "multibody", {"spin": False}, START_NO_SPIN),
+    "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, START_3D),
+    "3d, static normal load": (1, "multibody", {"normal_load": "static"}, START_3D),
+    "3d, gravitational stiffness off": (1, "multibody", {"gravitational_stiffness": False}, START_3D),
+    "3d, nominal contact position": (1, "multibody", {"contact_position": "nominal"}, START_3D),
     "3d, the lateral model's simplifications": (1, "multibody", {"normal_load": "static", "contact_position": "nominal", "gyroscopic": False},
-                                                RAMP_START),
-    "3d config 3": (3, "multibody", {}, RAMP_START),
+                                                START_3D),
+    "3d config 3": (3, "multibody", {}, START_3D),
     "lateral config 3": (3, "lateral", {}, RAMP_START),
 }
 #: the full-physics ramp each row is compared with
 BASE = {"multibody": {1: "3d", 3: "3d config 3"}, "lateral": {1: "lateral", 3: "lateral config 3"}}
-ORDER = ["linear", "3d", "lateral", "lateral, spin creep off", "lateral, gravitational stiffness off", "3d, static normal load",
-         "3d, gravitational stiffness off", "3d, nominal contact position", "3d, the lateral model's simplifications", "3d, spin creep off",
-         "3d, gyroscopic moment off", "3d bracket", "3d loads", "lateral, spin creep off, from 500 km/h", "3d config 3", "lateral config 3",
-         "3d, spin creep off, from 500 km/h"]
+ORDER = ["linear", "3d", "lateral", "lateral, from 460 km/h", "lateral, spin creep off", "lateral, gravitational stiffness off",
+         "lateral, spin creep off, from 500 km/h", "lateral config 3", "3d, static normal load", "3d, gravitational stiffness off",
+         "3d, nominal contact position", "3d, the lateral model's simplifications", "3d, gyroscopic moment off", "3d, spin creep off",
+         "3d bracket", "3d loads", "3d config 3"]
 
 
 def scenario(n: int, model: str):
@@ -111,8 +115,13 @@ def scenario(n: int, model: str):
 def runs_of(model: str, switches: dict):
     """The history function of a model with its switches (module docstring)."""
     if model == "multibody":
-        return partial(three_d.history, physics=Physics(**{**FULL.as_dict(), **switches}))
+        return partial(three_d.history, physics=physics_of(switches))
     return partial(lateral.history, **switches)
+
+
+def physics_of(switches: dict) -> Physics:
+    """The 3-D model's full physics with `switches` changed."""
+    return Physics(**{**FULL.as_dict(), **switches})
 
 
 def ramp(name: str) -> dict:
@@ -125,12 +134,14 @@ def ramp(name: str) -> dict:
     except RuntimeError as e:  # a 3-D run that did not complete (e.g. a wheelset beyond the flange clearance)
         return {"failed": str(e), "wall_s": time.perf_counter() - t0, "cpu_s": time.process_time() - c0}
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    v_lin = critical_speed_3d(sc, physics_of(switches)) if model == "multibody" else r.v_lin_centre
     after = r.cycle_t > HOLD
     return {"v_nl_kmh": None if r.v_nl is None or not np.isfinite(r.v_nl) else r.v_nl * 3.6, "formed": bool(r.v_nl is None or np.isfinite(r.v_nl)),
             "amplitude_at_fold_mm": None if r.amplitude_at_fold is None else r.amplitude_at_fold * 1e3,
             "max_amplitude_hold_mm": float(r.cycle_amplitude[~after].max() * 1e3) if np.any(~after) else None,
             "hunting_frequency_hz": _frequency(r), "wall_s": wall, "cpu_s": cpu, "simulated_s": float(r.ramp_t[-1]), "notes": r.settings["notes"],
             "linear_centre_kmh": None if r.v_lin_centre is None else r.v_lin_centre * 3.6,
+            "linear_kmh": None if v_lin is None else v_lin * 3.6,
             "cycles_after_hold": int(np.sum(after)), "first_cycle_after_hold_kmh": float(r.cycle_speed[after][0] * 3.6) if np.any(after) else None}
 
 
@@ -170,8 +181,8 @@ def bracket(v_nl_kmh: float) -> dict:
     sc = scenario(1, "multibody")
     hist = runs_of("multibody", {})
     t0 = time.perf_counter()
-    v_top = min(v_nl_kmh + ABOVE, RAMP_START - 1.0)
-    state, a_top = ab.limit_cycle_state(sc, v_top / 3.6, RAMP_START / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
+    v_top = min(v_nl_kmh + ABOVE, START_3D - 1.0)
+    state, a_top = ab.limit_cycle_state(sc, v_top / 3.6, START_3D / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
     wall_state = time.perf_counter() - t0
     speeds = [(v_nl_kmh + o) / 3.6 for o in OFFSETS if v_nl_kmh + o < v_top]
     t0, c0 = time.perf_counter(), time.process_time()
@@ -191,8 +202,8 @@ def loads(v_nl_kmh: float, v_kmh: float) -> dict:
     sc = scenario(1, "multibody")
     hist = runs_of("multibody", {})
     t0 = time.perf_counter()
-    v_top = min(v_nl_kmh + ABOVE, RAMP_START - 1.0)
-    state, _ = ab.limit_cycle_state(sc, v_top / 3.6, RAMP_START / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
+    v_top = min(v_nl_kmh + ABOVE, START_3D - 1.0)
+    state, _ = ab.limit_cycle_state(sc, v_top / 3.6, START_3D / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
     t, y, _, end = hist(sc, Constant(v_kmh / 3.6), LOAD_RUN, initial=state)
     rec = end.record
     last = rec.time >= rec.time[-1] - 2.0
@@ -207,7 +218,7 @@ def loads(v_nl_kmh: float, v_kmh: float) -> dict:
 
 
 def settings() -> dict:
-    return {"ramp": [RAMP_START, RAMP_END, RATE, HOLD, KICK, THRESHOLD, STEP],
+    return {"ramp": [RAMP_START, START_3D, START_NO_SPIN, RAMP_END, RATE, HOLD, KICK, THRESHOLD, STEP],
             "bracket": [ABOVE, list(OFFSETS), DURATION, TOLERANCE, WINDOW, SPAN, DRIFT]}
 
 
@@ -225,7 +236,7 @@ def kmh(v, digits: int = 1) -> str:
 
 def _text(doc: str) -> str:
     """A docstring paragraph with the module's settings filled in."""
-    for name in ("RAMP_START", "RAMP_END", "THRESHOLD", "TOLERANCE", "DURATION", "ABOVE", "RATE", "HOLD", "KICK"):
+    for name in ("START_NO_SPIN", "START_3D", "RAMP_START", "RAMP_END", "THRESHOLD", "TOLERANCE", "DURATION", "ABOVE", "RATE", "HOLD", "KICK"):
         doc = doc.replace(name, f"{globals()[name]:g}")
     return doc.replace("OFFSETS", "(" + ", ".join(f"{o:g}" for o in OFFSETS) + ")").replace("\n", " ")
 
@@ -280,20 +291,21 @@ def report(done: dict, head: str) -> str:
          "ramp. Wall and CPU time (time.process_time) of one process under nice on the shared 2-core machine; load: the load "
          "average when the run started.", "",
          "| run | config | model | start [km/h] | v_nl [km/h] | shift [km/h] | A at v_nl + 5 km/h [mm] | largest A in the hold [mm] | "
-         "frequency before the fold [Hz] | simulated [s] | wall [s] | CPU [s] | load |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "frequency before the fold [Hz] | linear critical speed [km/h] | simulated [s] | wall [s] | CPU [s] | load |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, (n, model, switches, start) in RAMPS.items():
         r = done.get(name)
         if r is None:
-            L.append(f"| {name} | {n} | {model} | {start:g} | not run | | | | | | | | |")
+            L.append(f"| {name} | {n} | {model} | {start:g} | not run | | | | | | | | | |")
             continue
         if "failed" in r:
-            L.append(f"| {name} | {n} | {model} | {start:g} | did not complete: {r['failed']} | | | | | | {r['wall_s']:.0f} | "
+            L.append(f"| {name} | {n} | {model} | {start:g} | did not complete: {r['failed']} | | | | | | | {r['wall_s']:.0f} | "
                      f"{r['cpu_s']:.0f} | {r['load']:.1f} |")
             continue
         d = shift(done, name)
         L.append(f"| {name} | {n} | {model} | {start:g} | {v_text(r, start)} | {d or '-'} | "
                  f"{kmh(r['amplitude_at_fold_mm'], 3)} | {kmh(r['max_amplitude_hold_mm'], 2)} | {kmh(r['hunting_frequency_hz'], 2)} | "
+                 f"{kmh(r['linear_kmh'])} | "
                  f"{r['simulated_s']:.1f} | {r['wall_s']:.0f} | {r['cpu_s']:.0f} | {r['load']:.1f} |")
     L += ["", f"Lateral model in validation/bifurcation.md (start 1.15 x the linear critical speed, 506 km/h, 6 s hold): v_nl at "
           f"6 km/h per s {LATERAL_RAMP6[1]} (config 1) and {LATERAL_RAMP6[3]} km/h (config 3); fold brackets "
@@ -365,21 +377,23 @@ TERMS = (("normal-load variation", "static loads (N = Q / cos delta)", "3d, stat
          ("contact position", "no roll or bounce for the forces' other moments to act on, and the moving points' lateral positions in "
           "its yaw moment and yaw-rate creepage", "3d, nominal contact position"),
          ("gyroscopic moment", "none", "3d, gyroscopic moment off"),
-         ("spin creepage", "lateral, spin creep off", "3d, spin creep off"),
+         ("spin creepage", "lateral, spin creep off, from 500 km/h", "3d, spin creep off"),
          ("gravitational stiffness", "lateral, gravitational stiffness off", "3d, gravitational stiffness off"))
 
 
 def explanation(done: dict) -> list[str]:
     """The comparison in sentences, from the runs (missing runs are said)."""
     out = []
-    d3, dl, b, lin = done.get("3d"), done.get("lateral"), done.get("3d bracket"), done.get("linear")
-    v3, vl = v_nl(done, "3d"), v_nl(done, "lateral")
+    same = "lateral, from 460 km/h"  # the lateral ramp from the 3-D model's start
+    d3, dl, b, lin = done.get("3d"), done.get(same), done.get("3d bracket"), done.get("linear")
+    v3, vl, v340 = v_nl(done, "3d"), v_nl(done, same), v_nl(done, "lateral")
     if v3 and vl:
         res = max(resolution(d3) or 0.0, resolution(dl) or 0.0)
         out.append(f"- Same ramp, configuration 1: the 3-D model loses the cycle at {v3:.1f} km/h, the lateral model at {vl:.1f} km/h "
-                   f"({v3 - vl:+.1f} km/h; one cycle = {res:.1f} km/h). Hunting frequency before the fold "
+                   f"({v3 - vl:+.1f} km/h; one cycle = {res:.1f} km/h; the lateral model from {RAMP_START:g} km/h: "
+                   f"{kmh(v340)} km/h). Hunting frequency before the fold "
                    f"{kmh(d3['hunting_frequency_hz'], 2)} against {kmh(dl['hunting_frequency_hz'], 2)} Hz, amplitude 5 km/h above v_nl "
-                   f"{kmh(d3['amplitude_at_fold_mm'], 3)} against {kmh(dl['amplitude_at_fold_mm'], 3)} mm: a small tread cycle, far from "
+                   f"{kmh(d3['amplitude_at_fold_mm'], 3)} against {kmh(dl['amplitude_at_fold_mm'], 3)} mm: small tread cycles, far from "
                    f"flange contact at {FLANGE_SHIFT * 1e3:.1f} mm, so the flange model (Hertz on the quasi-elastic flange point in 3-D, "
                    "the 500 kN/mm spring in the lateral model) plays no part at the fold.")
     if b and b["v_dies_kmh"] and b["v_persists_kmh"]:
@@ -407,13 +421,10 @@ def explanation(done: dict) -> list[str]:
     for term, lateral_form, three in TERMS:
         lat = f"lateral with it off: {_term(done, lateral_form)}" if lateral_form in RAMPS else f"the lateral model has {lateral_form}"
         out.append(f"- {term.capitalize()}: 3-D with it switched (builder.Physics): {_term(done, three)}; {lat}.")
-    for model, name in (("lateral", "lateral, spin creep off, from 500 km/h"), ("3-D", "3d, spin creep off, from 500 km/h")):
-        if done.get(name):
-            out.append(f"  The {model} model without spin, from 500 km/h: {_term(done, name)}.")
-    s_l, s_3 = v_nl(done, "lateral, spin creep off, from 500 km/h"), v_nl(done, "3d, spin creep off, from 500 km/h")
+    s_l, s_3 = v_nl(done, "lateral, spin creep off, from 500 km/h"), v_nl(done, "3d, spin creep off")
     if s_l and s_3 and v3 and vl:
         out.append(f"  Without spin the 3-D model lies {s_3 - s_l:+.1f} km/h from the lateral one (with spin {v3 - vl:+.1f} km/h, same "
-                   f"rate); the cycles without spin differ from those with it ({kmh(done['3d, spin creep off, from 500 km/h']['hunting_frequency_hz'], 1)} "
+                   f"rate, other starts); the cycles without spin differ from those with it ({kmh(done['3d, spin creep off']['hunting_frequency_hz'], 1)} "
                    f"Hz against {kmh(d3['hunting_frequency_hz'], 1)} Hz), so this comparison is indicative.")
     ld = done.get("3d loads")
     if ld:
