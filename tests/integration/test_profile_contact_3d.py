@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from vehicle_mbs.contact.geometry import static_wheel_load, table_from_scenario
-from vehicle_mbs.multibody.builder import FULL
+from vehicle_mbs.multibody.builder import FULL, Physics
 from vehicle_mbs.multibody.crosscheck import build_scenario
 from vehicle_mbs.multibody.profile_contact import ProfileContact
 from vehicle_mbs.scenario import load_scenario
@@ -36,9 +36,15 @@ def _state(y=0.0, z=0.0, phi=0.0, psi=0.0, vy=0.0, vpsi=0.0):
     return q, qd
 
 
-def test_the_wheels_carry_the_weight_at_rest(sc):
-    """Source: statics. Sum of Q = weight of the 19-body vehicle to 1e-6, left = right to 1e-9."""
-    model = build_scenario(sc, FULL, SPEED)
+@pytest.mark.parametrize("physics", [FULL, Physics(normal_load="static", gravitational_stiffness=False, contact_position="nominal")],
+                         ids=["full", "switched"])
+def test_the_wheels_carry_the_weight_at_rest(sc, physics):
+    """Source: statics. Sum of Q = weight of the 19-body vehicle to 1e-6, left = right to 1e-9; also
+    with the three switches of the profile contact set (they reach its flags; the normal forces that
+    carry the weight stay dynamic)."""
+    model = build_scenario(sc, physics, SPEED)
+    assert model.contact.flags.tolist() == [physics.normal_load == "static", not physics.gravitational_stiffness,
+                                            physics.contact_position == "nominal"]
     q = np.asarray(model.mbs.systemData.GetODE2Coordinates())
     qd = np.asarray(model.mbs.systemData.GetODE2Coordinates_t())
     cols = model.state["contact_columns"]
@@ -270,7 +276,7 @@ def test_nominal_contact_position_levers_and_velocities(sc):
 
 
 def test_profile_only_switches_are_refused_on_conicity_contact_and_bad_values_named(sc):
-    from vehicle_mbs.multibody.builder import Physics, build
+    from vehicle_mbs.multibody.builder import build
     from vehicle_mbs.multibody.crosscheck import description_of
 
     with pytest.raises(ValueError, match="normal_load"):
@@ -278,17 +284,3 @@ def test_profile_only_switches_are_refused_on_conicity_contact_and_bad_values_na
     with pytest.raises(ValueError, match="contact_position 'centre' is not one of actual, nominal"):
         _switched(sc, contact_position="centre")
 
-
-def test_the_switches_reach_the_contact_and_the_wheels_still_carry_the_weight(sc):
-    """build_scenario with all three switched: the contact's flags are set, and at the static
-    equilibrium the wheel loads (dynamic normal forces) still sum to the weight (rel. 1e-6)."""
-    from vehicle_mbs.multibody.builder import Physics
-
-    model = build_scenario(sc, Physics(normal_load="static", gravitational_stiffness=False, contact_position="nominal"), SPEED)
-    assert model.contact.flags.tolist() == [1, 1, 1]
-    q = np.asarray(model.mbs.systemData.GetODE2Coordinates())
-    qd = np.asarray(model.mbs.systemData.GetODE2Coordinates_t())
-    cols = model.state["contact_columns"]
-    out = model.contact.evaluate(0.0, q[cols], qd[cols])
-    weight = 8 * static_wheel_load(sc.vehicle.params)
-    assert abs(out["Qz"].sum() - weight) / weight < 1e-6
