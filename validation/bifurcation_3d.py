@@ -46,9 +46,10 @@ import numpy as np
 from vehicle_mbs.analysis import bifurcation as ab
 from vehicle_mbs.mbs import bifurcation as lateral
 from vehicle_mbs.contact.conicity import equivalent_conicity
-from vehicle_mbs.contact.geometry import table_from_scenario
+from vehicle_mbs.contact.geometry import FIELDS, ContactTable, table_from_scenario
+from vehicle_mbs.contact.quasi_elastic import points
 from vehicle_mbs.mbs.bifurcation import linear_critical_speed
-from vehicle_mbs.mbs.nonlinear_contact import profile_table
+from vehicle_mbs.mbs.nonlinear_contact import ProfileTable, profile_table
 from vehicle_mbs.motion import Constant
 from vehicle_mbs.multibody import bifurcation as three_d
 from vehicle_mbs.multibody import profile_kernel as pk
@@ -86,10 +87,13 @@ RAMPS = {
     "3d": (1, "multibody", {}, START_3D),
     "lateral": (1, "lateral", {}, RAMP_START),
     "lateral, from 460 km/h": (1, "lateral", {}, START_3D),
+    "lateral on the quasi-elastic points, from 460 km/h": (1, "lateral", {"table": "quasi-elastic"}, START_3D),
     "lateral, spin creep off": (1, "lateral", {"spin": False}, RAMP_START),
     "lateral, spin creep off, from 500 km/h": (1, "lateral", {"spin": False}, 500.0),
     "lateral, gravitational stiffness off": (1, "lateral", {"gravity": False}, RAMP_START),
     "3d, spin creep off": (1, "multibody", {"spin": False}, START_NO_SPIN),
+    "3d, gyroscopic moment off, from 430 km/h": (1, "multibody", {"gyroscopic": False}, 430.0),
+    "3d, gravitational stiffness off, from 380 km/h": (1, "multibody", {"gravitational_stiffness": False}, 380.0),
     "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, START_3D),
     "3d, static normal load": (1, "multibody", {"normal_load": "static"}, START_3D),
     "3d, gravitational stiffness off": (1, "multibody", {"gravitational_stiffness": False}, START_3D),
@@ -104,7 +108,13 @@ BASE = {"multibody": {1: "3d", 3: "3d config 3"}, "lateral": {1: "lateral", 3: "
 ORDER = ["linear", "3d", "lateral", "lateral, from 460 km/h", "lateral, spin creep off", "lateral, gravitational stiffness off",
          "lateral, spin creep off, from 500 km/h", "lateral config 3", "3d, static normal load", "3d, gravitational stiffness off",
          "3d, nominal contact position", "3d, the lateral model's simplifications", "3d, gyroscopic moment off", "3d, spin creep off",
-         "3d bracket", "3d loads", "3d config 3"]
+         "3d bracket", "3d loads", "3d config 3", "3d, gyroscopic moment off, from 430 km/h",
+         "3d, gravitational stiffness off, from 380 km/h", "lateral on the quasi-elastic points, from 460 km/h"]
+#: the switched 3-D ramps whose fold is bracketed as well (the full physics': "3d bracket")
+BRACKETS = ("3d, static normal load", "3d, nominal contact position", "3d, the lateral model's simplifications",
+            "3d, gyroscopic moment off, from 430 km/h", "3d, spin creep off", "3d, gravitational stiffness off, from 380 km/h",
+            "lateral, from 460 km/h", "lateral on the quasi-elastic points, from 460 km/h")
+ORDER += [f"bracket: {row}" for row in BRACKETS]
 
 
 def scenario(n: int, model: str):
@@ -116,7 +126,25 @@ def runs_of(model: str, switches: dict):
     """The history function of a model with its switches (module docstring)."""
     if model == "multibody":
         return partial(three_d.history, physics=physics_of(switches))
+    if switches.get("table") == "quasi-elastic":
+        return partial(lateral.history, **{**switches, "table": ProfileTable(quasi_elastic_table(table_from_scenario(scenario(1, model))))})
     return partial(lateral.history, **switches)
+
+
+def quasi_elastic_table(table) -> ContactTable:
+    """`table` with each wheel's tread contact (rolling radius, contact angle, lateral position,
+    semi-axes, Kalker coefficients, and delta_r) replaced by its quasi-elastic tread point
+    (contact.quasi_elastic, the 3-D model's) wherever that wheel has no flange contact; the flange
+    rows stay the rigid table's (the lateral model's flange point): the lateral model on the 3-D
+    model's contact geometry."""
+    qe = points(table)
+    columns = {name: np.array(table[name], dtype=float) for name in FIELDS}
+    for side in "LR":
+        tread = columns[f"flange_{side}"] < 0.5
+        for name in ("r", "delta", "yc", "a", "b", "C11", "C22", "C23"):
+            columns[f"{name}_{side}"][tread] = qe[(side, "tread")][name][tread]
+    columns["delta_r"] = columns["r_L"] - columns["r_R"]
+    return ContactTable(table.y, columns, table.meta)
 
 
 def physics_of(switches: dict) -> Physics:
@@ -135,6 +163,8 @@ def ramp(name: str) -> dict:
         return {"failed": str(e), "wall_s": time.perf_counter() - t0, "cpu_s": time.process_time() - c0}
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     v_lin = critical_speed_3d(sc, physics_of(switches)) if model == "multibody" else r.v_lin_centre
+    if switches.get("table") == "quasi-elastic":  # the eigen model at the quasi-elastic centred conicity
+        v_lin = linear_critical_speed(sc, _quasi_elastic_slopes(table_from_scenario(sc))["conicity"])
     after = r.cycle_t > HOLD
     return {"v_nl_kmh": None if r.v_nl is None or not np.isfinite(r.v_nl) else r.v_nl * 3.6, "formed": bool(r.v_nl is None or np.isfinite(r.v_nl)),
             "amplitude_at_fold_mm": None if r.amplitude_at_fold is None else r.amplitude_at_fold * 1e3,
@@ -177,12 +207,14 @@ def linear() -> dict:
             "critical_3d_kmh": kmh_of(critical_speed_3d(sc, FULL)), "wall_s": time.perf_counter() - t0, "cpu_s": time.process_time() - c0}
 
 
-def bracket(v_nl_kmh: float) -> dict:
-    sc = scenario(1, "multibody")
-    hist = runs_of("multibody", {})
+def bracket(row: str, v_nl_kmh: float) -> dict:
+    """The fold of the 3-D ramp `row` (a name of RAMPS) by constant-speed runs (module docstring)."""
+    n, model, switches, start = RAMPS[row]
+    sc = scenario(n, model)
+    hist = runs_of(model, switches)
     t0 = time.perf_counter()
-    v_top = min(v_nl_kmh + ABOVE, START_3D - 1.0)
-    state, a_top = ab.limit_cycle_state(sc, v_top / 3.6, START_3D / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
+    v_top = min(v_nl_kmh + ABOVE, start - 1.0)
+    state, a_top = ab.limit_cycle_state(sc, v_top / 3.6, start / 3.6, RATE / 3.6, HOLD, KICK * 1e-3, runs=hist)
     wall_state = time.perf_counter() - t0
     speeds = [(v_nl_kmh + o) / 3.6 for o in OFFSETS if v_nl_kmh + o < v_top]
     t0, c0 = time.perf_counter(), time.process_time()
@@ -341,6 +373,23 @@ def report(done: dict, head: str) -> str:
               f"(lateral model: {LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} km/h).", "",
               "| V [km/h] | run [s] | A, last 1 s [mm] | verdict |", "|---|---|---|---|"]
         L += [f"| {r['speed_kmh']:.2f} | {r['run_s']:.0f} | {r['amplitude_mm']:.3f} | {r['verdict']} |" for r in b["runs"]]
+    L += ["", "## Folds of the switched models, configuration 1", "",
+          f"The same bracket on each switched ramp (its state {ABOVE:g} km/h above its v_nl, then the runs above), and on the lateral "
+          f"model's ramp from {START_3D:g} km/h, on its rigid table's and on the quasi-elastic points. Shift: middle of the bracket minus "
+          "the same model's full-physics middle (the lateral model's: its rigid-table bracket here); ramp lag: middle minus the "
+          "ramp's v_nl; wall: the limit-cycle state's ramp and the runs.", "",
+          "| model | dies at [km/h] | persists at [km/h] | middle [km/h] | shift [km/h] | ramp lag [km/h] | runs | wall [s] |",
+          "|---|---|---|---|---|---|---|---|"]
+    for row in ("3d",) + BRACKETS:
+        fb = done.get("3d bracket" if row == "3d" else f"bracket: {row}")
+        if fb is None:
+            L.append(f"| {row} | not run | | | | | | |")
+            continue
+        mid, full = fold_middle(done, row), fold_middle(done, "3d" if RAMPS[row][1] == "multibody" else "lateral, from 460 km/h")
+        shifted = "-" if mid is None or full is None or row in ("3d", "lateral, from 460 km/h") else f"{mid - full:+.1f}"
+        lag = "-" if mid is None else f"{mid - done[row]['v_nl_kmh']:.1f}"
+        L.append(f"| {row} | {kmh(fb['v_dies_kmh'], 2)} | {kmh(fb['v_persists_kmh'], 2)} | {kmh(mid)} | {shifted} | {lag} | "
+                 f"{len(fb['runs'])} | {fb['wall_s'] + fb['wall_state_s']:.0f} |")
     ld = done.get("3d loads")
     L += ["", "## Wheel loads on the 3-D limit cycle near the fold", ""]
     if ld is None:
@@ -363,6 +412,14 @@ def v_nl(done: dict, name: str) -> float | None:
     return r["v_nl_kmh"]
 
 
+def fold_middle(done: dict, row: str) -> float | None:
+    """Middle [km/h] of the fold bracket of the 3-D ramp `row`, None without a two-sided bracket."""
+    fb = done.get("3d bracket" if row == "3d" else f"bracket: {row}")
+    if fb is None or fb["v_dies_kmh"] is None or fb["v_persists_kmh"] is None:
+        return None
+    return 0.5 * (fb["v_dies_kmh"] + fb["v_persists_kmh"])
+
+
 def _term(done: dict, name: str) -> str:
     """'v_nl X km/h (shift S km/h)' of a switch row, or why it has none."""
     r = done.get(name)
@@ -376,9 +433,9 @@ def _term(done: dict, name: str) -> str:
 TERMS = (("normal-load variation", "static loads (N = Q / cos delta)", "3d, static normal load"),
          ("contact position", "no roll or bounce for the forces' other moments to act on, and the moving points' lateral positions in "
           "its yaw moment and yaw-rate creepage", "3d, nominal contact position"),
-         ("gyroscopic moment", "none", "3d, gyroscopic moment off"),
+         ("gyroscopic moment", "none", "3d, gyroscopic moment off, from 430 km/h"),
          ("spin creepage", "lateral, spin creep off, from 500 km/h", "3d, spin creep off"),
-         ("gravitational stiffness", "lateral, gravitational stiffness off", "3d, gravitational stiffness off"))
+         ("gravitational stiffness", "lateral, gravitational stiffness off", "3d, gravitational stiffness off, from 380 km/h"))
 
 
 def explanation(done: dict) -> list[str]:
@@ -418,6 +475,16 @@ def explanation(done: dict) -> list[str]:
                    f"{at[near][0]:.4f}, at 3 mm {eq_q[-1]:.4f} against {eq_r[-1]:.4f} (table above)." + eig
                    + f" The 3-D model's linear critical speed on the profiles is {kmh(lin['critical_3d_kmh'])} km/h"
                    + (f", the lateral model's eigen model at its centred conicity {kmh(dl['linear_centre_kmh'])} km/h." if dl else "."))
+    qe, fq, fr, f3 = "lateral on the quasi-elastic points, from 460 km/h", *(fold_middle(done, row) for row in (
+        "lateral on the quasi-elastic points, from 460 km/h", "lateral, from 460 km/h", "3d"))
+    if done.get(qe):
+        text = (f"- Contact geometry, measured: the lateral model on the quasi-elastic tread points (its table's tread columns replaced, "
+                f"quasi_elastic_table; flange rows kept): ramp {_term(done, qe)} against {kmh(vl)} km/h on the rigid points")
+        if fq and fr:
+            text += (f"; fold {fq:.1f} against {fr:.1f} km/h (same brackets, {fq - fr:+.1f} km/h)" + (
+                f", so the geometry alone moves the lateral model's fold {fq - fr:+.1f} of the {f3 - fr:+.1f} km/h between the 3-D and "
+                f"the lateral fold; the 3-D model's other physics, {f3 - fq:+.1f} km/h, is the rest" if f3 else ""))
+        out.append(text + ".")
     for term, lateral_form, three in TERMS:
         lat = f"lateral with it off: {_term(done, lateral_form)}" if lateral_form in RAMPS else f"the lateral model has {lateral_form}"
         out.append(f"- {term.capitalize()}: 3-D with it switched (builder.Physics): {_term(done, three)}; {lat}.")
@@ -447,6 +514,14 @@ def explanation(done: dict) -> list[str]:
                    "the roll and yaw rates, against psi' cos(delta) / V -+ sin(delta) / r_c), the bodies' vertical, roll and pitch "
                    "motions and the 3-D suspension, none of which has a switch in both models. Spin and gravitational stiffness are in "
                    "both models: their shifts above say how strongly each model depends on them, not how the models differ.")
+    folds = [fold_middle(done, row) for _, _, row in TERMS[:3]]
+    f3, fc = fold_middle(done, "3d"), fold_middle(done, "3d, the lateral model's simplifications")
+    if f3 and fc and all(x is not None for x in folds):
+        single, midl = [x - f3 for x in folds], 0.5 * sum(LATERAL_FOLD[1])
+        out.append(f"  The same by the fold brackets (no ramp lag; {TOLERANCE:g} km/h each): 3-D minus lateral {f3 - midl:+.1f} km/h; "
+                   f"static normal load {single[0]:+.1f}, nominal contact position {single[1]:+.1f}, no gyroscopic moment "
+                   f"{single[2]:+.1f} km/h (sum {sum(single):+.1f}), all three at once {fc - f3:+.1f} km/h; left between the models "
+                   f"{fc - midl:+.1f} km/h.")
     c3, l3 = v_nl(done, "3d config 3"), v_nl(done, "lateral config 3")
     if c3 and l3:
         out.append(f"- Configuration 3, same ramp: 3-D {c3:.1f}, lateral {l3:.1f} km/h ({c3 - l3:+.1f} km/h; configuration 1: "
@@ -469,14 +544,18 @@ def main() -> int:
         if name in done:
             continue
         b = done.get("3d bracket")
-        if name == "3d bracket" and done["3d"]["v_nl_kmh"] is None or name == "3d loads" and (b is None or b["v_persists_kmh"] is None):
+        row = "3d" if name == "3d bracket" else name.removeprefix("bracket: ")
+        if name.endswith("bracket") or name.startswith("bracket: "):
+            if v_nl(done, row) is None:
+                continue
+        elif name == "3d loads" and (b is None or b["v_persists_kmh"] is None):
             continue
         print(name, flush=True)
         load = os.getloadavg()[0]
         if name == "linear":
             done[name] = linear()
-        elif name == "3d bracket":
-            done[name] = bracket(done["3d"]["v_nl_kmh"])
+        elif name == "3d bracket" or name.startswith("bracket: "):
+            done[name] = bracket(row, done[row]["v_nl_kmh"])
         elif name == "3d loads":
             done[name] = loads(done["3d"]["v_nl_kmh"], b["v_persists_kmh"])
         else:

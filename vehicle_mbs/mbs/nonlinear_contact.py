@@ -282,11 +282,12 @@ def profile_table(scenario) -> ProfileTable:
 _CACHE: dict = {}
 
 
-def nonlinear_contact(scenario, j: int, feed=None, **options) -> NonlinearContact:
+def nonlinear_contact(scenario, j: int, feed=None, table: ProfileTable | None = None, **options) -> NonlinearContact:
     """The nonlinear contact law of wheelset j (1-based) of `scenario` (wheel_rail.creep, friction,
-    run.speed); feed: track alignment feed (index j - 1), options: gravity, spin, speed_of."""
+    run.speed); feed: track alignment feed (index j - 1); table: a ProfileTable in place of the
+    scenario's (e.g. of other contact points); options: gravity, spin, speed_of."""
     wr = scenario.wheel_rail
-    return NonlinearContact(profile_table(scenario), wr.creep, wr.friction, scenario.run.speed, feed, j - 1, **options)
+    return NonlinearContact(table or profile_table(scenario), wr.creep, wr.friction, scenario.run.speed, feed, j - 1, **options)
 
 
 def linearisation_check(scenario, speed: float | None = None, gravity: bool = False, spin: bool = False) -> dict:
