@@ -71,7 +71,7 @@ AMPLITUDES = (0.2, 0.4, 0.6, 1.0, 2.0, 3.0)
 RAMP_START, RAMP_END, RATE, HOLD, KICK = 340.0, 230.0, 6.0, 4.0, 3.0  # km/h, km/h, km/h per s, s, mm
 START_3D, START_NO_SPIN = 460.0, 540.0  # km/h
 THRESHOLD = 0.1  # mm
-ABOVE, OFFSETS, DURATION, TOLERANCE = 30.0, (6.0, 12.0, 18.0, 24.0), 10.0, 1.5  # km/h, km/h, s, km/h
+ABOVE, OFFSETS, DURATION, TOLERANCE = 45.0, (9.0, 15.0, 21.0, 27.0, 33.0), 10.0, 1.5  # km/h, km/h, s, km/h
 LOAD_RUN = 4.0  # s: the run on the limit cycle whose wheel loads are reported
 WINDOW, SPAN, DRIFT = 3.0, 1.0, 0.02  # s, s, -: the constant-speed verdict (analysis.bifurcation.cycle_verdict)
 STEP = "2 ms"
@@ -94,6 +94,7 @@ RAMPS = {
     "3d, spin creep off": (1, "multibody", {"spin": False}, START_NO_SPIN),
     "3d, gyroscopic moment off, from 430 km/h": (1, "multibody", {"gyroscopic": False}, 430.0),
     "3d, gravitational stiffness off, from 380 km/h": (1, "multibody", {"gravitational_stiffness": False}, 380.0),
+    "3d, gravitational stiffness off, from 345 km/h": (1, "multibody", {"gravitational_stiffness": False}, 345.0),
     "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, START_3D),
     "3d, static normal load": (1, "multibody", {"normal_load": "static"}, START_3D),
     "3d, gravitational stiffness off": (1, "multibody", {"gravitational_stiffness": False}, START_3D),
@@ -103,16 +104,18 @@ RAMPS = {
     "3d config 3": (3, "multibody", {}, START_3D),
     "lateral config 3": (3, "lateral", {}, RAMP_START),
 }
-#: the full-physics ramp each row is compared with
+#: the full-physics ramp each row is compared with (BASE_OF: rows compared with another one)
 BASE = {"multibody": {1: "3d", 3: "3d config 3"}, "lateral": {1: "lateral", 3: "lateral config 3"}}
+BASE_OF = {"lateral on the quasi-elastic points, from 460 km/h": "lateral, from 460 km/h"}
 ORDER = ["linear", "3d", "lateral", "lateral, from 460 km/h", "lateral, spin creep off", "lateral, gravitational stiffness off",
          "lateral, spin creep off, from 500 km/h", "lateral config 3", "3d, static normal load", "3d, gravitational stiffness off",
          "3d, nominal contact position", "3d, the lateral model's simplifications", "3d, gyroscopic moment off", "3d, spin creep off",
          "3d bracket", "3d loads", "3d config 3", "3d, gyroscopic moment off, from 430 km/h",
-         "3d, gravitational stiffness off, from 380 km/h", "lateral on the quasi-elastic points, from 460 km/h"]
+         "3d, gravitational stiffness off, from 380 km/h", "lateral on the quasi-elastic points, from 460 km/h",
+         "3d, gravitational stiffness off, from 345 km/h"]
 #: the switched 3-D ramps whose fold is bracketed as well (the full physics': "3d bracket")
 BRACKETS = ("3d, static normal load", "3d, nominal contact position", "3d, the lateral model's simplifications",
-            "3d, gyroscopic moment off, from 430 km/h", "3d, spin creep off", "3d, gravitational stiffness off, from 380 km/h",
+            "3d, gyroscopic moment off, from 430 km/h", "3d, spin creep off", "3d, gravitational stiffness off, from 345 km/h",
             "lateral, from 460 km/h", "lateral on the quasi-elastic points, from 460 km/h")
 ORDER += [f"bracket: {row}" for row in BRACKETS]
 
@@ -255,11 +258,15 @@ def settings() -> dict:
 
 
 def load_cache() -> dict:
+    """The runs done with today's settings: the ramps if the ramp settings are the same, the
+    brackets (and the run on the limit cycle) if the bracket settings are too."""
+    data = {"settings": settings(), "runs": {}}
     if CACHE.exists():
-        data = json.loads(CACHE.read_text())
-        if data.get("settings") == settings():
-            return data
-    return {"settings": settings(), "runs": {}}
+        old = json.loads(CACHE.read_text())
+        if old.get("settings", {}).get("ramp") == data["settings"]["ramp"]:
+            same = old["settings"].get("bracket") == data["settings"]["bracket"]
+            data["runs"] = {k: r for k, r in old["runs"].items() if same or not (k in ("3d bracket", "3d loads") or k.startswith("bracket: "))}
+    return data
 
 
 def kmh(v, digits: int = 1) -> str:
@@ -295,7 +302,7 @@ def shift(done: dict, name: str) -> str | None:
     the cycle did not vanish (< RAMP_END - base) or died right after the hold (> start - base);
     None if either run is missing or it is the base itself."""
     n, model, _, start = RAMPS[name]
-    r, base = done.get(name), done.get(BASE[model][n])
+    r, base = done.get(name), done.get(BASE_OF.get(name, BASE[model][n]))
     if r is None or base is None or r is base or "failed" in r or base["v_nl_kmh"] is None or not r["formed"]:
         return None
     if r["v_nl_kmh"] is None:
@@ -412,6 +419,17 @@ def v_nl(done: dict, name: str) -> float | None:
     return r["v_nl_kmh"]
 
 
+def _rear_text(ld: dict | None) -> str:
+    """The wheelsets' amplitudes on the 3-D limit cycle at the fold (the loads run) as a sentence."""
+    if ld is None:
+        return ""
+    w = max(ld["wheelsets"], key=lambda w: w["y_amplitude_mm"])
+    return (f" On the 3-D limit cycle at the fold (wheel loads section) wheelset 1 runs at {ld['wheelsets'][0]['y_amplitude_mm']:.2f} mm "
+            f"but wheelset {w['wheelset']} at {w['y_amplitude_mm']:.2f} mm with Y up to {w['Y_amplitude_kN']:.1f} kN: the 3-D fold is a "
+            "cycle of the whole vehicle reaching towards the flange, so the flange model (Hertz on the quasi-elastic flange point in 3-D, "
+            "the 500 kN/mm spring in the lateral model) can take part in it.")
+
+
 def fold_middle(done: dict, row: str) -> float | None:
     """Middle [km/h] of the fold bracket of the 3-D ramp `row`, None without a two-sided bracket."""
     fb = done.get("3d bracket" if row == "3d" else f"bracket: {row}")
@@ -425,17 +443,43 @@ def _term(done: dict, name: str) -> str:
     r = done.get(name)
     if r is None:
         return "not run"
+    if "failed" in r:
+        return f"did not complete ({r['failed']})"
     d = shift(done, name)
     return f"v_nl {v_text(r, RAMPS[name][3])} km/h" + ("" if d is None else f" (shift {d} km/h)")
 
 
-#: the switchable terms: (term, the lateral model's row or its own form of the term, the 3-D row)
+#: the switchable terms: (term, the lateral model's row or its own form of the term, the 3-D row or
+#: rows from several starts, the last the one compared)
 TERMS = (("normal-load variation", "static loads (N = Q / cos delta)", "3d, static normal load"),
          ("contact position", "no roll or bounce for the forces' other moments to act on, and the moving points' lateral positions in "
           "its yaw moment and yaw-rate creepage", "3d, nominal contact position"),
-         ("gyroscopic moment", "none", "3d, gyroscopic moment off, from 430 km/h"),
+         ("gyroscopic moment", "none", ("3d, gyroscopic moment off", "3d, gyroscopic moment off, from 430 km/h")),
          ("spin creepage", "lateral, spin creep off, from 500 km/h", "3d, spin creep off"),
-         ("gravitational stiffness", "lateral, gravitational stiffness off", "3d, gravitational stiffness off, from 380 km/h"))
+         ("gravitational stiffness", "lateral, gravitational stiffness off",
+          ("3d, gravitational stiffness off", "3d, gravitational stiffness off, from 380 km/h", "3d, gravitational stiffness off, from 345 km/h")))
+
+
+def _attribution(switched, v3, vl, vc, vq, what: str) -> list[str]:
+    """3-D minus lateral split into the contact geometry (the lateral model on the quasi-elastic
+    points, vq), the three terms the lateral model simplifies (the 3-D model switched one at a time,
+    `switched`, and together, vc) and the rest, from speeds [km/h] of one kind (`what`)."""
+    if not (v3 and vl and vc) or any(x is None for x in switched):
+        return []
+    single = [x - v3 for x in switched]
+    text = f"- Attribution by {what}: 3-D minus lateral {v3 - vl:+.1f} km/h."
+    if vq:
+        text += (f" Contact geometry: the lateral model on the quasi-elastic points moves {vq - vl:+.1f} km/h, leaving {v3 - vq:+.1f} km/h "
+                 "for the 3-D model's other physics.")
+    text += (f" Switching the 3-D model towards the lateral model's form of the three terms it simplifies moves it by {single[0]:+.1f} "
+             f"(static normal load), {single[1]:+.1f} (nominal contact position) and {single[2]:+.1f} km/h (no gyroscopic moment), "
+             f"{sum(single):+.1f} km/h one at a time and {vc - v3:+.1f} km/h all three at once (interaction {vc - v3 - sum(single):+.1f} "
+             f"km/h). With them the 3-D model lies {vc - (vq or vl):+.1f} km/h from the lateral model "
+             + ("on the same geometry" if vq else "(geometry included)") + ": the spin creepage's 3-D form (omega . n / V with the roll "
+             "and yaw rates, against psi' cos(delta) / V -+ sin(delta) / r_c), the bodies' vertical, roll and pitch motions, the 3-D "
+             "suspension and the flange contact (Hertz against the spring), which have no switch in both models. Spin and gravitational "
+             "stiffness are in both models: their shifts above say how strongly each model depends on them, not how the models differ.")
+    return [text]
 
 
 def explanation(done: dict) -> list[str]:
@@ -450,9 +494,8 @@ def explanation(done: dict) -> list[str]:
                    f"({v3 - vl:+.1f} km/h; one cycle = {res:.1f} km/h; the lateral model from {RAMP_START:g} km/h: "
                    f"{kmh(v340)} km/h). Hunting frequency before the fold "
                    f"{kmh(d3['hunting_frequency_hz'], 2)} against {kmh(dl['hunting_frequency_hz'], 2)} Hz, amplitude 5 km/h above v_nl "
-                   f"{kmh(d3['amplitude_at_fold_mm'], 3)} against {kmh(dl['amplitude_at_fold_mm'], 3)} mm: small tread cycles, far from "
-                   f"flange contact at {FLANGE_SHIFT * 1e3:.1f} mm, so the flange model (Hertz on the quasi-elastic flange point in 3-D, "
-                   "the 500 kN/mm spring in the lateral model) plays no part at the fold.")
+                   f"{kmh(d3['amplitude_at_fold_mm'], 3)} against {kmh(dl['amplitude_at_fold_mm'], 3)} mm (wheelset 1; flange contact "
+                   f"of the rigid table at {FLANGE_SHIFT * 1e3:.1f} mm)." + _rear_text(done.get("3d loads")))
     if b and b["v_dies_kmh"] and b["v_persists_kmh"]:
         mid3, midl = 0.5 * (b["v_dies_kmh"] + b["v_persists_kmh"]), 0.5 * sum(LATERAL_FOLD[1])
         out.append(f"- Fold without ramp lag: 3-D {b['v_dies_kmh']:.2f} - {b['v_persists_kmh']:.2f} km/h against the lateral model's "
@@ -487,7 +530,12 @@ def explanation(done: dict) -> list[str]:
         out.append(text + ".")
     for term, lateral_form, three in TERMS:
         lat = f"lateral with it off: {_term(done, lateral_form)}" if lateral_form in RAMPS else f"the lateral model has {lateral_form}"
-        out.append(f"- {term.capitalize()}: 3-D with it switched (builder.Physics): {_term(done, three)}; {lat}.")
+        rows = three if isinstance(three, tuple) else (three,)
+        text = "; ".join(f"from {RAMPS[row][3]:g} km/h {_term(done, row)}" for row in rows)
+        fold = fold_middle(done, rows[-1])
+        if fold and fold_middle(done, "3d"):
+            text += f", fold {fold:.1f} km/h (shift {fold - fold_middle(done, '3d'):+.1f} km/h)"
+        out.append(f"- {term.capitalize()}: 3-D with it switched (builder.Physics): {text}; {lat}.")
     s_l, s_3 = v_nl(done, "lateral, spin creep off, from 500 km/h"), v_nl(done, "3d, spin creep off")
     if s_l and s_3 and v3 and vl:
         out.append(f"  Without spin the 3-D model lies {s_3 - s_l:+.1f} km/h from the lateral one (with spin {v3 - vl:+.1f} km/h, same "
@@ -500,28 +548,12 @@ def explanation(done: dict) -> list[str]:
                    f"dQ/Q = {w['dQ_over_Q']:.2f} on a {w['y_amplitude_mm']:.2f} mm cycle (Q {w['Q_mean_kN']:.0f} kN +- "
                    f"{w['dQ_over_Q'] * w['Q_mean_kN']:.0f} kN); f11, f22 scale with N^(2/3) and f23 with N, so the dynamic loads change "
                    f"that wheel's creep stiffness by about {2 / 3 * w['dQ_over_Q']:.2f}, in antiphase left and right.")
-    names = [three for _, _, three in TERMS[:3]]
-    shifts = [v_nl(done, n) for n in names]
-    vc = v_nl(done, "3d, the lateral model's simplifications")
-    if v3 and vl and vc and all(x is not None for x in shifts):
-        single = [x - v3 for x in shifts]
-        out.append(f"- Attribution, configuration 1 ramps: 3-D minus lateral {v3 - vl:+.1f} km/h. Switching the 3-D model towards the "
-                   f"lateral model's form of the three terms it simplifies moves its v_nl by {single[0]:+.1f} (static normal load), "
-                   f"{single[1]:+.1f} (nominal contact position) and {single[2]:+.1f} km/h (no gyroscopic moment), together "
-                   f"{sum(single):+.1f} km/h one at a time and {vc - v3:+.1f} km/h all three at once (interaction "
-                   f"{vc - v3 - sum(single):+.1f} km/h). With them the 3-D model lies {vc - vl:+.1f} km/h from the lateral one: that rest "
-                   "is the contact geometry (quasi-elastic against rigid points, above), the spin creepage's 3-D form (omega . n / V with "
-                   "the roll and yaw rates, against psi' cos(delta) / V -+ sin(delta) / r_c), the bodies' vertical, roll and pitch "
-                   "motions and the 3-D suspension, none of which has a switch in both models. Spin and gravitational stiffness are in "
-                   "both models: their shifts above say how strongly each model depends on them, not how the models differ.")
-    folds = [fold_middle(done, row) for _, _, row in TERMS[:3]]
-    f3, fc = fold_middle(done, "3d"), fold_middle(done, "3d, the lateral model's simplifications")
-    if f3 and fc and all(x is not None for x in folds):
-        single, midl = [x - f3 for x in folds], 0.5 * sum(LATERAL_FOLD[1])
-        out.append(f"  The same by the fold brackets (no ramp lag; {TOLERANCE:g} km/h each): 3-D minus lateral {f3 - midl:+.1f} km/h; "
-                   f"static normal load {single[0]:+.1f}, nominal contact position {single[1]:+.1f}, no gyroscopic moment "
-                   f"{single[2]:+.1f} km/h (sum {sum(single):+.1f}), all three at once {fc - f3:+.1f} km/h; left between the models "
-                   f"{fc - midl:+.1f} km/h.")
+    names = [three[-1] if isinstance(three, tuple) else three for _, _, three in TERMS[:3]]
+    out += _attribution([v_nl(done, n) for n in names], v3, vl, v_nl(done, "3d, the lateral model's simplifications"), v_nl(done, qe),
+                        "configuration 1 ramps (v_nl)")
+    fr = fold_middle(done, "lateral, from 460 km/h") or 0.5 * sum(LATERAL_FOLD[1])
+    out += _attribution([fold_middle(done, n) for n in names], f3, fr, fold_middle(done, "3d, the lateral model's simplifications"), fq,
+                        f"the fold brackets (no ramp lag, {TOLERANCE:g} km/h each)")
     c3, l3 = v_nl(done, "3d config 3"), v_nl(done, "lateral config 3")
     if c3 and l3:
         out.append(f"- Configuration 3, same ramp: 3-D {c3:.1f}, lateral {l3:.1f} km/h ({c3 - l3:+.1f} km/h; configuration 1: "

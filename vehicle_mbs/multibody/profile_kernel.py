@@ -181,8 +181,9 @@ def profile_contact(q, qd, rows, s0, ds, s_origin, s_last, refs, tab, y0, dy, h0
 def _free_rolling(Np, pts, v0, v1, V, r_nom):
     """Spin Omega [rad/s] of a freely rolling wheelset: the longitudinal creep forces of linear creep,
     F_x = -f11 xi with xi = (v0_x + Omega v1_x) / V at every point, have no moment about the axle
-    (sum f11 xi v1_x = 0; f11 scaled with N^(2/3), Np the loads the creep law sees). The spin's time constant I_y V / (sum f11 r^2) is
-    about 1 ms, so the spin follows the rolling radii quasi-statically. V / r_nom without contact."""
+    (sum f11 xi v1_x = 0; f11 scaled with N^(2/3), Np the loads the creep law sees). The spin's time
+    constant I_y V / (sum f11 r^2) is about 1 ms, so the spin follows the rolling radii
+    quasi-statically. V / r_nom without contact."""
     num, den = 0.0, 0.0
     for side in range(2):
         for j in range(2):
