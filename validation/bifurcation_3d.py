@@ -67,7 +67,7 @@ CONFIGS = {1: {"k_series": 5e6, "c": 1e6, "b": 0.0}, 3: {"k_series": 5e6, "c": 1
 LATERAL_FOLD = {1: (287.2, 287.6), 3: (302.3, 302.7)}
 LATERAL_RAMP6 = {1: 270.1, 3: 284.0}
 #: amplitudes [mm] at which the equivalent conicities of the two contact geometries are compared
-AMPLITUDES = (0.2, 0.4, 0.6, 1.0, 2.0, 3.0)
+AMPLITUDES = (0.2, 0.4, 0.6, 1.0, 2.0, 3.0, 5.0)
 RAMP_START, RAMP_END, RATE, HOLD, KICK = 340.0, 230.0, 6.0, 4.0, 3.0  # km/h, km/h, km/h per s, s, mm
 START_3D, START_NO_SPIN = 460.0, 540.0  # km/h
 THRESHOLD = 0.1  # mm
@@ -88,17 +88,17 @@ RAMPS = {
     "lateral": (1, "lateral", {}, RAMP_START),
     "lateral, from 460 km/h": (1, "lateral", {}, START_3D),
     "lateral on the quasi-elastic points, from 460 km/h": (1, "lateral", {"table": "quasi-elastic"}, START_3D),
+    "3d, static normal load": (1, "multibody", {"normal_load": "static"}, START_3D),
+    "3d, nominal contact position": (1, "multibody", {"contact_position": "nominal"}, START_3D),
+    "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, START_3D),
+    "3d, gyroscopic moment off, from 430 km/h": (1, "multibody", {"gyroscopic": False}, 430.0),
+    "3d, spin creep off": (1, "multibody", {"spin": False}, START_NO_SPIN),
     "lateral, spin creep off": (1, "lateral", {"spin": False}, RAMP_START),
     "lateral, spin creep off, from 500 km/h": (1, "lateral", {"spin": False}, 500.0),
-    "lateral, gravitational stiffness off": (1, "lateral", {"gravity": False}, RAMP_START),
-    "3d, spin creep off": (1, "multibody", {"spin": False}, START_NO_SPIN),
-    "3d, gyroscopic moment off, from 430 km/h": (1, "multibody", {"gyroscopic": False}, 430.0),
+    "3d, gravitational stiffness off": (1, "multibody", {"gravitational_stiffness": False}, START_3D),
     "3d, gravitational stiffness off, from 380 km/h": (1, "multibody", {"gravitational_stiffness": False}, 380.0),
     "3d, gravitational stiffness off, from 345 km/h": (1, "multibody", {"gravitational_stiffness": False}, 345.0),
-    "3d, gyroscopic moment off": (1, "multibody", {"gyroscopic": False}, START_3D),
-    "3d, static normal load": (1, "multibody", {"normal_load": "static"}, START_3D),
-    "3d, gravitational stiffness off": (1, "multibody", {"gravitational_stiffness": False}, START_3D),
-    "3d, nominal contact position": (1, "multibody", {"contact_position": "nominal"}, START_3D),
+    "lateral, gravitational stiffness off": (1, "lateral", {"gravity": False}, RAMP_START),
     "3d, the lateral model's simplifications": (1, "multibody", {"normal_load": "static", "contact_position": "nominal", "gyroscopic": False},
                                                 START_3D),
     "3d config 3": (3, "multibody", {}, START_3D),
@@ -319,14 +319,14 @@ def report(done: dict, head: str) -> str:
          + ", ".join(sorted({r["commit"] for r in done.values()})) + ".", "",
          _text(paragraphs[1]), "", _text(paragraphs[2]), "",
          "Tolerances: the two models differ in their physics, so their difference has no pass/fail bound; what the numbers "
-         f"resolve: a ramp's v_nl to one cycle (rate / frequency, about {RATE / 6.5:.1f} km/h), a fold bracket to its width "
+         f"resolve: a ramp's v_nl to one cycle (rate / frequency, the frequency column), a fold bracket to its width "
          f"(bisection to {TOLERANCE:g} km/h; a verdict from {DURATION:g} s runs), a restart from a saved state reproduces the "
          "continuous run to 1e-7 m (tests/integration/test_bifurcation_3d.py). Sources of the lateral-model numbers: "
          "validation/bifurcation.md.", "",
          "## Speed ramp-down, one term at a time", "",
          f"Ramp from the start speed to {RAMP_END:g} km/h at {RATE:g} km/h per s after {HOLD:g} s with a {KICK:g} mm kick; "
          f"v_nl: first cycle below {THRESHOLD:g} mm after the hold; it is resolved to one cycle's speed step, rate / frequency "
-         f"(about {RATE / 6.5:.1f} km/h at 6.5 Hz), and lags the fold (next section). Shift: v_nl minus the same model's full-physics "
+         f"({RATE / 5:.1f} km/h at 5 Hz), and lags the fold (next sections). Shift: v_nl minus the same model's full-physics "
          "ramp. Wall and CPU time (time.process_time) of one process under nice on the shared 2-core machine; load: the load "
          "average when the run started.", "",
          "| run | config | model | start [km/h] | v_nl [km/h] | shift [km/h] | A at v_nl + 5 km/h [mm] | largest A in the hold [mm] | "
@@ -506,16 +506,24 @@ def explanation(done: dict) -> list[str]:
     if lin:
         eq_r, eq_q = lin["equivalent_rigid"], lin["equivalent_quasi_elastic"]
         at = {a: (x, y) for a, x, y in zip(AMPLITUDES, eq_r, eq_q)}
-        a_fold = d3["amplitude_at_fold_mm"] if d3 else None
-        near = min(AMPLITUDES, key=lambda a: abs(a - a_fold)) if a_fold else 0.4
+        ld = done.get("3d loads")
+        a3 = ld["wheelsets"][0]["y_amplitude_mm"] if ld else None
+        al = dl["amplitude_at_fold_mm"] if dl else None
+        n3 = min(AMPLITUDES, key=lambda a: abs(a - a3)) if a3 else None
+        nl = min(AMPLITUDES, key=lambda a: abs(a - al)) if al else None
         e_r, e_q = lin["eigen_rigid_kmh"], lin["eigen_quasi_elastic_kmh"]
         eig = ("" if e_r is None or e_q is None else
                f" The lateral model's eigen model at the two centred conicities: {e_r:.1f} (rigid) and {e_q:.1f} km/h (quasi-elastic), "
                f"{e_q - e_r:+.1f} km/h from the geometry alone at the centre.")
         out.append(f"- Contact geometry (not a switch: the lateral model keeps the rigid table's contact points, the 3-D model has the "
                    f"quasi-elastic ones): centred conicity {lin['conicity_quasi_elastic']:.4f} (3-D) against {lin['conicity_rigid']:.4f} "
-                   f"(lateral), equivalent conicity at {near:g} mm (near the cycle's amplitude at the fold) {at[near][1]:.4f} against "
-                   f"{at[near][0]:.4f}, at 3 mm {eq_q[-1]:.4f} against {eq_r[-1]:.4f} (table above)." + eig
+                   "(lateral)" + ("" if n3 is None else f"; at the 3-D cycle's amplitude at its fold (wheelset 1, {a3:.1f} mm on the "
+                                   f"limit cycle at the lowest persisting speed) the equivalent conicity is {at[n3][1]:.4f} (at {n3:g} mm; rigid "
+                                   f"{at[n3][0]:.4f})")
+                   + ("" if nl is None else f", at the lateral cycle's ({al:.2f} mm, 5 km/h above its v_nl) {at[nl][0]:.4f} (at {nl:g} mm; "
+                                            f"quasi-elastic {at[nl][1]:.4f}): the rigid point's jump at 0.25 mm gives the lateral model's "
+                                            f"small cycles {at[nl][0] / at[nl][1]:.1f} times the conicity")
+                   + " (table above)." + eig
                    + f" The 3-D model's linear critical speed on the profiles is {kmh(lin['critical_3d_kmh'])} km/h"
                    + (f", the lateral model's eigen model at its centred conicity {kmh(dl['linear_centre_kmh'])} km/h." if dl else "."))
     qe, fq, fr, f3 = "lateral on the quasi-elastic points, from 460 km/h", *(fold_middle(done, row) for row in (
@@ -536,6 +544,14 @@ def explanation(done: dict) -> list[str]:
         if fold and fold_middle(done, "3d"):
             text += f", fold {fold:.1f} km/h (shift {fold - fold_middle(done, '3d'):+.1f} km/h)"
         out.append(f"- {term.capitalize()}: 3-D with it switched (builder.Physics): {text}; {lat}.")
+    grav = [done.get(row) for row in TERMS[4][2]]
+    if grav and all(r is not None and "failed" in r for r in grav):
+        out.append(f"  Without gravitational stiffness the 3-D wheelsets ran beyond the {scenario(1, 'multibody').wheel_rail.flange_clearance * 1e3:g} "
+                   f"mm clearance from every start ({', '.join(f'{RAMPS[row][3]:g}' for row in TERMS[4][2])} km/h; the lowest is near "
+                   "its linear critical speed, table): the cycle grows into the flange and the flange contact alone does not hold it, "
+                   "while the lateral model's flange spring holds its cycle down to the ramp's end: its wheelsets have no vertical "
+                   "motion and cannot climb the flange, the 3-D ones can. In both models the gravitational stiffness (of the tread "
+                   "point, up to contact.flange_angle, in both) keeps the cycle on the tread and sets the fold.")
     s_l, s_3 = v_nl(done, "lateral, spin creep off, from 500 km/h"), v_nl(done, "3d, spin creep off")
     if s_l and s_3 and v3 and vl:
         out.append(f"  Without spin the 3-D model lies {s_3 - s_l:+.1f} km/h from the lateral one (with spin {v3 - vl:+.1f} km/h, same "
