@@ -394,7 +394,8 @@ def report(done: dict, head: str) -> str:
             continue
         mid, full = fold_middle(done, row), fold_middle(done, "3d" if RAMPS[row][1] == "multibody" else "lateral, from 460 km/h")
         shifted = "-" if mid is None or full is None or row in ("3d", "lateral, from 460 km/h") else f"{mid - full:+.1f}"
-        lag = "-" if mid is None else f"{mid - done[row]['v_nl_kmh']:.1f}"
+        ramp_nl = v_nl(done, row)
+        lag = "-" if mid is None or ramp_nl is None else f"{mid - ramp_nl:.1f}"
         L.append(f"| {row} | {kmh(fb['v_dies_kmh'], 2)} | {kmh(fb['v_persists_kmh'], 2)} | {kmh(mid)} | {shifted} | {lag} | "
                  f"{len(fb['runs'])} | {fb['wall_s'] + fb['wall_state_s']:.0f} |")
     ld = done.get("3d loads")
