@@ -501,7 +501,11 @@ def explanation(done: dict) -> list[str]:
         mid3, midl = 0.5 * (b["v_dies_kmh"] + b["v_persists_kmh"]), 0.5 * sum(LATERAL_FOLD[1])
         out.append(f"- Fold without ramp lag: 3-D {b['v_dies_kmh']:.2f} - {b['v_persists_kmh']:.2f} km/h against the lateral model's "
                    f"{LATERAL_FOLD[1][0]} - {LATERAL_FOLD[1][1]} km/h: {mid3 - midl:+.1f} km/h at the middles (3-D bracket width "
-                   f"{b['v_persists_kmh'] - b['v_dies_kmh']:.1f} km/h, {DURATION:g} s runs)"
+                   f"{b['v_persists_kmh'] - b['v_dies_kmh']:.1f} km/h, {DURATION:g} s runs; the lateral model's 30 s runs)"
+                   + ("" if not fold_middle(done, same) else f", against its bracket by these {DURATION:g} s runs from {START_3D:g} km/h "
+                      f"{done['bracket: ' + same]['v_dies_kmh']:.2f} - {done['bracket: ' + same]['v_persists_kmh']:.2f} km/h: "
+                      f"{mid3 - fold_middle(done, same):+.1f} km/h (other start state and run length than validation/bifurcation.md; the "
+                      "attribution below uses these same-method brackets)")
                    + (f"; the ramp lags the 3-D fold by {mid3 - v3:.1f} km/h (the lateral model's: "
                       f"{midl - LATERAL_RAMP6[1]:.1f} km/h at its own settings)." if v3 else "."))
     if lin:
@@ -571,6 +575,15 @@ def explanation(done: dict) -> list[str]:
     fr = fold_middle(done, "lateral, from 460 km/h") or 0.5 * sum(LATERAL_FOLD[1])
     out += _attribution([fold_middle(done, n) for n in names], f3, fr, fold_middle(done, "3d, the lateral model's simplifications"), fq,
                         f"the fold brackets (no ramp lag, {TOLERANCE:g} km/h each)")
+    pairs = [(row, v_nl(done, row), fold_middle(done, row)) for row in ("3d",) + BRACKETS]
+    pairs = [(row, v, f) for row, v, f in pairs if v is not None and f is not None]
+    if len(pairs) > 2:
+        base = {m: next(((v, f) for row, v, f in pairs if row == b), None) for m, b in (("multibody", "3d"), ("lateral", same))}
+        diffs = [abs((v - base[RAMPS[row][1]][0]) - (f - base[RAMPS[row][1]][1])) for row, v, f in pairs if base[RAMPS[row][1]]]
+        lags = [f - v for _, v, f in pairs]
+        out.append(f"- Ramp against fold: a term's ramp shift and fold shift differ by up to {max(diffs):.1f} km/h (the ramp lags its fold "
+                   f"by {min(lags):.1f} to {max(lags):.1f} km/h between the rows), so shifts of that size are not resolved by the ramps; "
+                   "the fold brackets are the measure.")
     c3, l3 = v_nl(done, "3d config 3"), v_nl(done, "lateral config 3")
     if c3 and l3:
         out.append(f"- Configuration 3, same ramp: 3-D {c3:.1f}, lateral {l3:.1f} km/h ({c3 - l3:+.1f} km/h; configuration 1: "
