@@ -22,7 +22,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vehicle_mbs.analysis.multibody_growth import kicked_model  # noqa: E402
+from vehicle_mbs.analysis.growth import kicked_model  # noqa: E402
 from vehicle_mbs.multibody.builder import FULL  # noqa: E402
 from vehicle_mbs.multibody.signals import static_wheel_loads  # noqa: E402
 from vehicle_mbs.multibody.simulate import set_scenario_track, simulate  # noqa: E402

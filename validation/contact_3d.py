@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from vehicle_mbs.analysis.acceptance import nadal_limit
-from vehicle_mbs.analysis.multibody_growth import kicked_model
+from vehicle_mbs.analysis.growth import kicked_model
 from vehicle_mbs.contact.geometry import static_wheel_load, table_from_scenario
 from vehicle_mbs.linear.assembly import LinearModel
 from vehicle_mbs.linear.stability import critical_speed

@@ -11,7 +11,7 @@ from vehicle_mbs.multibody import track
 from vehicle_mbs.multibody.builder import FULL, STROKE_MASS, Physics
 from vehicle_mbs.multibody.crosscheck import build_scenario, description_of, hunting_3d
 from vehicle_mbs.multibody.simulate import constraint_wheel_loads, simulate
-from vehicle_mbs.analysis.multibody_growth import growth_rate, kicked_model
+from vehicle_mbs.analysis.growth import growth_rate, kicked_model
 from vehicle_mbs.scenario import load_scenario
 from vehicle_mbs.track.irregularity import TrackIrregularity
 
@@ -25,9 +25,9 @@ def sc():
 
 
 def test_kicked_run_decays_with_the_linearised_hunting_eigenvalue(sc):
-    """Step 2 ms, no numerical damping; validation/multibody_time_domain.md: 4.5e-4 at 2 ms."""
+    """Step 2 ms, no numerical damping; validation/time_domain.md (full physics): 4.5e-4 at 2 ms."""
     s_lin, _ = hunting_3d(sc, FULL, SPEED)
-    g = growth_rate(sc, FULL, SPEED, duration=3.0, step=2e-3)
+    g = growth_rate(sc, SPEED, FULL, duration=3.0, step=2e-3)
     s_fit = g.fit.nearest(s_lin)
     assert abs(s_fit - s_lin) / abs(s_lin) < 1e-3
     assert abs(s_fit.imag - s_lin.imag) / abs(s_lin.imag) < 1e-3
@@ -90,14 +90,15 @@ def test_the_track_input_reaches_every_wheel(sc):
 
 
 def test_run_command_integrates_the_3d_model(tmp_path):
-    """`vehicle-mbs run --set run.model=multibody`: a trace with the per-wheel outputs, the wheel
-    loads carrying the vehicle's weight, and the summary of the lateral model's trace."""
+    """`vehicle-mbs run --set run.physics=full` (the 3-D vehicle is the default with conicity contact): a
+    trace with the per-wheel outputs, the wheel loads carrying the vehicle's weight, and the summary of
+    the lateral model's trace."""
     import xarray as xr
 
     from vehicle_mbs.cli import main
 
     out = tmp_path / "r3d.h5"
-    status = main(["run", "--set", "run.model=multibody", "--set", 'run.duration="1 s"', "--set", "track.irregularity=tbt3352",
+    status = main(["run", "--set", "run.physics=full", "--set", 'run.duration="1 s"', "--set", "track.irregularity=tbt3352",
                    "-o", str(out), "--no-progress"])
     assert status == 0
     ds = xr.load_dataset(out, engine="h5netcdf")
@@ -216,3 +217,29 @@ def test_gauge_widening_leaves_no_net_longitudinal_creepage(widened):
     """A free-rolling wheelset adapts its spin to its rolling radii: the mean of the two wheels'
     longitudinal creepages stays zero (it is lambda dg / (2 r0) = 1.3e-3 with the spin held at V/r0)."""
     assert np.abs(widened.creepage_longitudinal[-1].mean(axis=1)).max() < 1e-5
+
+
+def test_streamed_trace_equals_the_run_in_memory(tmp_path, monkeypatch):
+    """`run_to_file` streams the 3-D run to the trace block by block (here 64 samples a block: 250 samples in 4 blocks)
+    and writes the acceptance quantities at the end: the trace and the summary equal the run kept in
+    memory (runner.multibody_run, one block)."""
+    import json
+
+    import xarray as xr
+
+    from vehicle_mbs.multibody import simulate as simulate_module
+    from vehicle_mbs.runner import multibody_run, run_to_file
+
+    sc = load_scenario("scenarios/paper_350kmh.toml", ["run.speed=200 km/h", "run.duration=1 s", "run.step=4 ms",
+                                                       "track.irregularity=tbt3352"])
+    memory = multibody_run(sc)
+    monkeypatch.setattr(simulate_module, "BLOCK_ROWS", 64)
+    summary = run_to_file(sc, tmp_path / "t.h5", progress=False)
+    ds = xr.load_dataset(tmp_path / "t.h5", engine="h5netcdf")
+    assert ds.sizes["time"] == len(memory.time) == 250 and ds.attrs["status"] == "complete"
+    np.testing.assert_array_equal(ds["q"].values, memory.record.q)
+    assert "wheel_y_over_q_2m" in memory.signals
+    for name, values in memory.signals.items():
+        np.testing.assert_array_equal(ds[name].values, values, err_msg=name)
+    same = {k: summary[k] for k in memory.summary}
+    assert json.dumps(same, sort_keys=True, default=str) == json.dumps(memory.summary, sort_keys=True, default=str)

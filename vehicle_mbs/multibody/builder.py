@@ -42,6 +42,7 @@ import numpy as np
 
 from ..vehicle.description import MOTIONS, TRACK, VehicleDescription
 from .forces import AxialElements, AxialSpec
+from .physics import FULL, PAPER, Physics  # noqa: F401 (the builder's options; imported from here by its users)
 from .profile_contact import ProfileContact, ProfileSetup
 from .trolley import ROTATIONS, TRANSLATIONS, Trolleys
 from .wheel_rail import ConicityContact
@@ -52,50 +53,6 @@ NATIVE = ("bushing", "spring_damper", "torsion_bar")
 AXIAL = ("yaw_damper", "maxwell", "bump_stop")
 #: Mass [kg] of each Maxwell stroke in time integration only (consistent initial accelerations).
 STROKE_MASS = 1e-4
-
-
-@dataclass(frozen=True)
-class Physics:
-    """Which physical effects the 3-D model includes.
-
-    gravity: weight of every body (and the suspension preloads that carry it); normal: 'rigid'
-    (wheelset bounce and roll held by constraints, the paper's assumption) or 'elastic' (contact
-    stiffness k_r per wheel); gyroscopic: the wheelsets' spin gyroscopic moment; roll_creepage: the
-    wheelset's roll rate in the contact points' velocity (only felt when the roll is free); spin:
-    the spin creepage's share of the creep forces on profile contact (False: Kalker's f23 = 0).
-    On profile contact only (profile_contact module docstring, "Switches"): normal_load 'dynamic'
-    (the creep law sees each point's normal force) or 'static' (it sees the wheel's static load,
-    shared between its points as the normal forces are; the normal forces stay dynamic);
-    gravitational_stiffness: the lateral component of the tread's normal force (False: dropped, its
-    vertical one kept); contact_position 'actual' (forces and creepage velocities at the moving
-    contact points) or 'nominal' (at the centred tread point, the rolling radius still the moving
-    point's).
-    """
-
-    gravity: bool = True
-    normal: str = "elastic"
-    gyroscopic: bool = True
-    roll_creepage: bool = True
-    spin: bool = True
-    normal_load: str = "dynamic"
-    gravitational_stiffness: bool = True
-    contact_position: str = "actual"
-
-    def as_dict(self) -> dict:
-        return {"gravity": self.gravity, "normal": self.normal, "gyroscopic": self.gyroscopic, "roll_creepage": self.roll_creepage,
-                "spin": self.spin, "normal_load": self.normal_load, "gravitational_stiffness": self.gravitational_stiffness,
-                "contact_position": self.contact_position}
-
-    def profile_only(self) -> list[str]:
-        """Names of the switches set away from the full physics that only profile contact has."""
-        return [name for name in PROFILE_SWITCHES if getattr(self, name) != getattr(FULL, name)]
-
-
-#: The paper's assumptions (section 3.1): no gravity effects, rigid normal contact, no gyroscopic moment.
-PAPER = Physics(gravity=False, normal="rigid", gyroscopic=False)
-FULL = Physics()
-#: Physics switches only the profile contact has
-PROFILE_SWITCHES = ("spin", "normal_load", "gravitational_stiffness", "contact_position")
 
 
 @dataclass
