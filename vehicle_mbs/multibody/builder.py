@@ -87,6 +87,8 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
     `speed`; else `speed` must be its V(0), the bodies' initial velocity)."""
     if profiles is not None and physics.normal != "elastic":
         raise ValueError(f"profile contact has elastic (Hertz) normal contact only, not {physics.normal!r}")
+    if profiles is None and physics.profile_only():
+        raise ValueError(f"physics switches {', '.join(physics.profile_only())} act on profile contact only")
     if motion is not None and abs(motion(0.0) - speed) > 1e-9 * max(1.0, abs(speed)):
         raise ValueError(f"speed {speed} m/s is not the speed law's V(0) = {motion(0.0)} m/s")
     start = time.perf_counter()
@@ -181,7 +183,8 @@ def build(description: VehicleDescription, speed: float, conicity: float, physic
         refs = [bodies[w.body].cg for w in ws]
         if profiles is not None:
             contact = ProfileContact(refs, profiles.table, profiles.creep, profiles.friction, [w.spin_inertia for w in ws], speed,
-                                     physics.gyroscopic, physics.spin)
+                                     physics.gyroscopic, physics.spin, physics.normal_load, physics.gravitational_stiffness,
+                                     physics.contact_position)
         else:
             contact = ConicityContact(refs, [w.r0 for w in ws], [w.l0 for w in ws], [w.f_xi for w in ws], [w.f_eta for w in ws],
                                       [w.spin_inertia for w in ws], conicity, speed, physics.normal, k_r, physics.gyroscopic,

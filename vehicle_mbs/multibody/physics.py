@@ -16,6 +16,13 @@ class Physics:
     stiffness k_r per wheel); gyroscopic: the wheelsets' spin gyroscopic moment; roll_creepage: the
     wheelset's roll rate in the contact points' velocity (only felt when the roll is free); spin:
     the spin creepage's share of the creep forces on profile contact (False: Kalker's f23 = 0).
+    On profile contact only (profile_contact module docstring, "Switches"): normal_load 'dynamic'
+    (the creep law sees each point's normal force) or 'static' (it sees the wheel's static load,
+    shared between its points as the normal forces are; the normal forces stay dynamic);
+    gravitational_stiffness: the lateral component of the tread's normal force (False: dropped, its
+    vertical one kept); contact_position 'actual' (forces and creepage velocities at the moving
+    contact points) or 'nominal' (at the centred tread point, the rolling radius still the moving
+    point's).
     """
 
     gravity: bool = True
@@ -23,14 +30,24 @@ class Physics:
     gyroscopic: bool = True
     roll_creepage: bool = True
     spin: bool = True
+    normal_load: str = "dynamic"
+    gravitational_stiffness: bool = True
+    contact_position: str = "actual"
 
     def as_dict(self) -> dict:
         return {"gravity": self.gravity, "normal": self.normal, "gyroscopic": self.gyroscopic, "roll_creepage": self.roll_creepage,
-                "spin": self.spin}
+                "spin": self.spin, "normal_load": self.normal_load, "gravitational_stiffness": self.gravitational_stiffness,
+                "contact_position": self.contact_position}
+
+    def profile_only(self) -> list[str]:
+        """Names of the switches set away from the full physics that only profile contact has."""
+        return [name for name in PROFILE_SWITCHES if getattr(self, name) != getattr(FULL, name)]
 
 
 #: The paper's assumptions (section 3.1): no gravity effects, rigid normal contact, no gyroscopic moment.
 PAPER = Physics(gravity=False, normal="rigid", gyroscopic=False)
 FULL = Physics()
+#: Physics switches only the profile contact has
+PROFILE_SWITCHES = ("spin", "normal_load", "gravitational_stiffness", "contact_position")
 #: run.physics -> Physics (the scenario's validation and the run's dispatch read this registry)
 PHYSICS = {"paper": PAPER, "full": FULL}
