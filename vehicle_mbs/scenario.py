@@ -434,11 +434,11 @@ def load_scenario(path_or_preset: str = DEFAULT_SCENARIO, overrides: dict | list
 
 def _with_cant_deficiency(track, speed: float, g: float, source: str):
     """`track` with each curve's cant set to e = s V^2 / (g R) - I for the cant deficiency
-    I = track.cant_deficiency [m] at `speed` [m/s] (s = RAIL_SPACING [m], g [m/s^2]); the
+    I = track.cant_deficiency [m] at `speed` [m/s] (s = multibody.track.RAIL_SPACING [m], g [m/s^2]); the
     transitions ramp to it as before."""
     import dataclasses
 
-    from .multibody.track import RAIL_SPACING
+    from .multibody.track import balancing_cant
     from .track.design import MAX_CANT
 
     key, I = "track.cant_deficiency", track.cant_deficiency
@@ -450,7 +450,7 @@ def _with_cant_deficiency(track, speed: float, g: float, source: str):
     out = []
     for sec in track.sections:
         if sec.kind == "curve":
-            balanced = RAIL_SPACING * speed ** 2 / (g * sec.radius)
+            balanced = float(balancing_cant(speed, 1.0 / sec.radius, g))
             cant = balanced - I
             if not 0.0 <= cant <= MAX_CANT:
                 raise ScenarioError(f"{I * 1e3:g} mm gives a cant of {cant * 1e3:.1f} mm in the {sec.radius:g} m curve at {speed * 3.6:g} km/h; "

@@ -112,19 +112,10 @@ def test_run_command_integrates_the_3d_model(tmp_path):
     assert ds.wheel_load.attrs["units"] == "N" and "carbody_acc_front" in ds
 
 
-def test_run_command_integrates_the_3d_model_on_profiles(tmp_path):
+def test_run_command_integrates_the_3d_model_on_profiles(profile_run_3d):
     """`run` with run.model = multibody and wheel_rail.contact = profiles: per-wheel profile contact
     (Shen-Hedrick-Elkins), the wheel loads carry the weight at the start and stay positive on track."""
-    import xarray as xr
-
-    from vehicle_mbs.cli import main
-
-    out = tmp_path / "p3d.h5"
-    status = main(["run", "--set", "run.model=multibody", "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.creep=shen-hedrick-elkins",
-                   "--set", 'run.duration="1 s"', "--set", 'run.speed="300 km/h"', "--set", "track.irregularity=tbt3352", "-o", str(out),
-                   "--no-progress"])
-    assert status == 0
-    ds = xr.load_dataset(out, engine="h5netcdf")
+    ds = profile_run_3d
     assert ds.attrs["status"] == "complete"
     p = load_scenario("scenarios/paper_350kmh.toml").vehicle.params
     weight = (p.m_c + 2 * p.m_f + 4 * (p.m_m + p.m_w)) * p.g

@@ -115,23 +115,15 @@ def test_the_tread_contact_is_continuous_where_the_rigid_contact_point_jumps(con
     assert largest_change(1e-6, "y", -1e-3, 1e-3)[-1] / 1e-6 < 1.5e8
 
 
-def test_the_trace_carries_contact_position_angle_and_spin(tmp_path):
+def test_the_trace_carries_contact_position_angle_and_spin(profile_run_3d):
     """`run` on the profiles: per wheel contact_position [m], contact_angle [rad], creepage_spin [1/m]
     with units and dims (time, wheel). Source: geometry. At the start (centred, at rest on straight
     track before the irregularity fades in) both wheels have the quasi-elastic tread point's angle
     and position at u = 0, and the spin creepage of a wheel rolling at Omega = V / r0 on a contact
     inclined by delta is -sigma sin(delta) / r0 (sigma = +1 left, -1 right)."""
-    import xarray as xr
-
-    from vehicle_mbs.cli import main
     from vehicle_mbs.contact.quasi_elastic import points
 
-    out = tmp_path / "p3d.h5"
-    status = main(["run", "--set", "run.model=multibody", "--set", "wheel_rail.contact=profiles", "--set", "wheel_rail.creep=shen-hedrick-elkins",
-                   "--set", 'run.duration="0.2 s"', "--set", 'run.speed="300 km/h"', "--set", "track.irregularity=tbt3352", "-o", str(out),
-                   "--no-progress"])
-    assert status == 0
-    ds = xr.load_dataset(out, engine="h5netcdf")
+    ds = profile_run_3d
     for name, units in (("contact_position", "m"), ("contact_angle", "rad"), ("creepage_spin", "1/m")):
         assert ds[name].dims == ("time", "wheel") and ds[name].attrs["units"] == units
     sc = load_scenario(SCENARIO, ["wheel_rail.contact=profiles"])

@@ -36,7 +36,7 @@ from ..multibody import kernels
 from ..multibody.builder import FULL, STROKE_MASS, Physics
 from ..multibody.crosscheck import build_scenario
 from ..multibody.simulate import set_design_track, simulate
-from ..multibody.track import RAIL_SPACING
+from ..multibody.track import RAIL_SPACING, balancing_cant
 from ..track.design import Section, from_sections
 from ..vehicle.description import TRACK
 
@@ -80,7 +80,7 @@ class Curving:
     @property
     def cant_deficiency(self) -> float:
         """RAIL_SPACING V^2 / (g R) - e [m]."""
-        return RAIL_SPACING * self.speed ** 2 / (self.g * self.radius) - self.cant
+        return float(balancing_cant(self.speed, 1.0 / self.radius, self.g)) - self.cant
 
     @property
     def lateral_acceleration_closed_form(self) -> float:

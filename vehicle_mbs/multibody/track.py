@@ -38,6 +38,18 @@ FADE_OUT = 0.1
 RAIL_SPACING = 1.5
 
 
+def balancing_cant(speed, curvature, g: float):
+    """The cant [m] on the outer rail that balances a curve of curvature [1/m] (either sign) at speed
+    V [m/s] with gravity g [m/s^2]: RAIL_SPACING V^2 |kappa| / g."""
+    return RAIL_SPACING * np.asarray(speed) ** 2 * np.abs(curvature) / g
+
+
+def cant_roll(cant):
+    """Roll [rad] of the rail plane under a signed cant [m] (positive: the right rail higher; roll
+    positive with the left rail up): -atan(cant / RAIL_SPACING)."""
+    return -np.arctan(np.asarray(cant) / RAIL_SPACING)
+
+
 @dataclass(frozen=True)
 class TrackTable:
     """Sampled track: `rows` (len(ROWS), n) every ds [m] from s0 [m]; an empty table (n = 0) is the
@@ -66,15 +78,15 @@ class TrackTable:
 
     def design_roll(self, s) -> np.ndarray:
         """Roll [rad] of the design's rail plane (cant only, left rail up positive) at distances s [m]."""
-        return -np.arctan(self.design_cant(s) / RAIL_SPACING)
+        return cant_roll(self.design_cant(s))
 
     def cant_deficiency(self, s, speed, g: float) -> np.ndarray:
         """Cant deficiency I [m] at distances s [m] and speeds V [m/s] with gravity g [m/s^2]: the cant
         that would balance the curve, RAIL_SPACING V^2 |kappa| / g, minus the cant on the outer rail;
         negative: cant excess; 0 on straight, level track."""
         kappa, e = self.design_curvature(s), self.design_cant(s)
-        side = np.where(kappa != 0.0, np.sign(kappa), np.sign(e))
-        return side * (RAIL_SPACING * np.asarray(speed) ** 2 * kappa / g - e)
+        side = np.where(kappa != 0.0, np.sign(kappa), np.sign(e))  # the outer rail's cant is side * e
+        return balancing_cant(speed, kappa, g) - side * e
 
     def distance(self, points) -> np.ndarray:
         """Distance s [m] along the centre line of each ground point (n, 2 or 3) [m] (the projection of
@@ -132,7 +144,7 @@ def laid(design, irregularity, speed: float, start: float, end: float, s_origin:
     else:
         X, Y, heading = design.centre_line(s)
         rows[0], rows[1], rows[3] = X + s_origin, Y, heading
-        rows[4] = -np.arctan(design.cant_at(s) / RAIL_SPACING)
+        rows[4] = cant_roll(design.cant_at(s))
     felt = {}
     if irregularity is not None:
         values = irregularity.at(s, ("alignment", "vertical", "cross_level", "gauge"))
