@@ -207,7 +207,8 @@ def multibody_run(scenario, progress: bool = False, open_trace=None, excitation_
     summary = summarise_run(Trace(t, q, qd, list(model.labels), [], None, signals=sig, coords=dims), scenario, rec.status,
                             acceptance) if len(t) else None
     if blocks:
-        rec = dataclasses.replace(rec, **{f: np.concatenate([getattr(b, f) for b in blocks]) for f in RECORD_SAMPLES})
+        rec = dataclasses.replace(rec, **{f: np.concatenate([getattr(b, f) for b in blocks]) for f in RECORD_SAMPLES},
+                                  contact_signals={k: np.concatenate([b.contact_signals[k] for b in blocks]) for k in rec.contact_signals})
     return MultibodyRun(rec, t, sig, spec, dims, list(model.labels), summary)
 
 

@@ -18,7 +18,7 @@ acceleration (V^2/R) cos(phi) - g sin(phi) plus the dynamics.
   force on each wheel (track frame, Y positive to the left; with rigid normal contact Q includes the
   constraints' share, simulate.constraint_wheel_loads), creepage_longitudinal / _lateral [-] per wheel;
   on the profile contact also its `signals` (profile_contact.SIGNALS: contact_position [m],
-  contact_angle [rad], creepage_spin [1/m] per wheel), its `evaluate` at the recorded samples;
+  contact_angle [rad], creepage_spin [1/m] per wheel), recorded with the other contact outputs;
 - axle_lateral_force [N] (axle: 1, 2, ...): the sum of Y over the axle (the track shift force SumY);
 - yaw_damper_stroke [m] (yawdamper): elongation, frame point minus car body point along the axis;
   yaw_damper_force [N]: the series spring force (tension positive; not for the pure-damping model);
@@ -141,12 +141,8 @@ def compute(model, record, rows: slice, floor: float) -> dict:
             speed = np.hypot(qd[:, ix[f"{lead}.x"]], qd[:, ix[f"{lead}.y"]])
             out.update(track_curvature=contact.track.design_curvature(s), track_cant=contact.track.design_cant(s),
                        cant_deficiency=contact.track.cant_deficiency(s, speed, model.state["g"]))
-        extra = getattr(contact, "signals", {})
-        if extra:  # the contact's own per-wheel outputs, evaluated again at the samples
-            cols = model.state["contact_columns"]
-            rows_out = [contact.evaluate(ti, qi[cols], qdi[cols]) for ti, qi, qdi in zip(t, q, qd)]
-            for name, (key, _, _) in extra.items():
-                out[name] = np.array([r[key].ravel() for r in rows_out]).reshape(len(t), -1)
+        for name, values in record.contact_signals.items():  # the contact's own per-wheel outputs, recorded at the samples
+            out[name] = values[rows].reshape(len(t), -1)
     if "yaw_damper_stroke" in names:
         axial = model.axial
         which = [i for i, sp in enumerate(axial.specs) if sp.kind == "yaw_damper"]

@@ -31,7 +31,7 @@ import math
 import signal
 import threading
 import time as _time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import exudyn as exu
 import numpy as np
@@ -57,7 +57,9 @@ class Record:
     (samples x wheelsets x 2, L then R) wheel load Q [N], lateral force Y [N] (on the wheelset, track
     frame), creepages xi, eta [-]; wheelset lateral position relative to the track [m]
     (samples x wheelsets); status ('complete', 'diverged', 'interrupted'), message, wall time [s], the
-    signal that interrupted the run (or None), and the simulated time [s] (the time of the last sample)."""
+    signal that interrupted the run (or None), the simulated time [s] (the time of the last sample),
+    and the contact's own per-wheel outputs named by its `signals` (e.g. profile_contact.SIGNALS;
+    samples x wheelsets x 2, SI), recorded at the same samples."""
 
     time: np.ndarray
     q: np.ndarray
@@ -74,6 +76,7 @@ class Record:
     wall_time: float
     signal: int | None = None
     simulated_time: float = 0.0
+    contact_signals: dict = field(default_factory=dict)
 
     def series(self, label: str) -> np.ndarray:
         return self.q[:, self.labels.index(label)]
@@ -198,9 +201,11 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
     y_rel = np.zeros((rows, n_ws))
     contact = model.contact
     cols = model.state.get("contact_columns")
+    extra = {name: key for name, (key, _, _) in getattr(contact, "signals", {}).items()} if n_ws else {}
+    extras = [np.zeros((rows, n_ws, 2)) for _ in extra]
     state = {"row": 0, "step": 0, "stop": None, "start": 0.0, "end": 0.0, "next": 0.0, "last": 0.0}
     dt_sample = stride * step
-    buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel]
+    buffers = [T, Q, QD, QDD, load, lateral, xi, eta, y_rel, *extras]
     trolleys = model.state["trolleys"]
     rigid = bool(model.state.get("normal_locks"))  # rigid normal contact: the constraints carry a share of Q
 
@@ -233,12 +238,14 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
                 r = state["row"] = 0
             else:  # more samples than planned (retried steps): grow
                 buffers[:] = [np.concatenate([b, np.zeros_like(b)]) for b in buffers]
-        Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb = buffers
+        Tb, Qb, QDb, QDDb, Lb, Yb, XIb, ETb, YRb, *EXb = buffers
         Tb[r], Qb[r], QDb[r], QDDb[r] = start, q, sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
         state["row"], state["last"] = r + 1, start
         if contact is not None and n_ws:
             out = contact.evaluate(start, q[cols], QDb[r][cols])
             Lb[r], Yb[r], XIb[r], ETb[r], YRb[r] = out["Qz"], out["Y"], out["xi"], out["eta"], out["y_rel"]
+            for b, key in zip(EXb, extra.values()):
+                b[r] = out[key]
             if rigid:
                 Lb[r] += constraint_wheel_loads(model, DYNAMIC_REACTION_SIGN)
             if np.abs(YRb[r]).max() > clearance:
@@ -249,9 +256,9 @@ def simulate(model, duration: float, step: float = 1e-3, sample_rate: float = 20
         return state["stop"] is None
 
     def block(r, status="complete", message="", wall=0.0):  # a handed-on block owns its arrays (the buffers are reused)
-        T, Q, QD, QDD, load, lateral, xi, eta, y_rel = (b[:r].copy() if on_block is not None else b[:r] for b in buffers)
+        T, Q, QD, QDD, load, lateral, xi, eta, y_rel, *ex = (b[:r].copy() if on_block is not None else b[:r] for b in buffers)
         return Record(T, Q, QD, QDD, list(model.labels), load, lateral, xi, eta, y_rel, status, message, wall, state.get("signal"),
-                      state["last"])
+                      state["last"], dict(zip(extra, ex)))
 
     mbs.SetPreStepUserFunction(pre_step)
 
